@@ -1,0 +1,74 @@
+"""screwcore: exact, vectorized screw theory on numpy.
+
+Twists V = (ω, v), wrenches F = (m, f), SI units, float64, Modern Robotics conventions.
+Every function broadcasts over leading batch dimensions.
+"""
+
+from .kinematics import (
+    IKResult,
+    Manipulability,
+    fk_body,
+    fk_jacobian_space,
+    fk_space,
+    ik_body,
+    ik_space,
+    jacobian_body,
+    jacobian_space,
+    jacobian_tool,
+    joint_torques,
+    manipulability,
+)
+from .screws import (
+    ScrewAxis,
+    pitch,
+    point_velocity,
+    reciprocal_basis,
+    reciprocal_product,
+    screw_axis,
+    transform_twist,
+    transform_wrench,
+    twist_from_screw,
+    wrench_from_force,
+)
+from .se3 import ad, adjoint, exp_se3, hat, inv_se3, log_se3, vee
+from .so3 import exp_so3, log_so3, skew, unskew
+
+__all__ = [
+    "IKResult",
+    "Manipulability",
+    "ScrewAxis",
+    "ad",
+    "adjoint",
+    "exp_se3",
+    "exp_so3",
+    "fk_body",
+    "fk_jacobian_space",
+    "fk_space",
+    "hat",
+    "ik_body",
+    "ik_space",
+    "inv_se3",
+    "jacobian_body",
+    "jacobian_space",
+    "jacobian_tool",
+    "joint_torques",
+    "log_se3",
+    "log_so3",
+    "manipulability",
+    "pitch",
+    "point_velocity",
+    "reciprocal_basis",
+    "reciprocal_product",
+    "screw_axis",
+    "skew",
+    "transform_twist",
+    "transform_wrench",
+    "twist_from_screw",
+    "unskew",
+    "vee",
+    "wrench_from_force",
+]
+
+from .robots import Robot, RobotFileError, load_robot, shipped_robots  # noqa: E402
+
+__all__ += ["Robot", "RobotFileError", "load_robot", "shipped_robots"]

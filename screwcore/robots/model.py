@@ -1,0 +1,115 @@
+"""The Robot model shared by every loader."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .._checks import as_array, as_transform
+from ..kinematics import _joint_exps, _space_product, fk_jacobian_space, fk_space, jacobian_space
+from ..se3 import _compose
+
+
+class RobotFileError(ValueError):
+    """A robot file that cannot be read; the message names the file and the element."""
+
+
+@dataclass
+class Robot:
+    """A serial robot in product-of-exponentials form.
+
+    screws (n, 6): space-frame joint screws S_i at home; home (4, 4): M;
+    joint_types: "revolute" or "prismatic"; limits (n, 2): lower, upper (±inf when unlimited);
+    link_frames (n + 1, 4, 4): home pose of the link frame after joint i (on joint i's axis),
+    the last one the end-effector M. At θ, frame i is exp([S_1]θ_1)⋯exp([S_i]θ_i) link_frames[i].
+    """
+
+    name: str
+    screws: np.ndarray
+    home: np.ndarray
+    joint_names: list[str]
+    joint_types: list[str]
+    limits: np.ndarray
+    link_frames: np.ndarray
+    source: str = ""
+    path: str = ""
+    meshes: dict = field(default_factory=dict)  # link-frame index -> list of (trimesh, T_frame_mesh)
+    warnings: list[str] = field(default_factory=list)
+    reference_fk: object = None  # optional callable theta -> (4, 4) from the file's own kinematics
+
+    def __post_init__(self):
+        self.screws = as_array(self.screws, "screws", (6,)).reshape(-1, 6)
+        self.home = as_transform(self.home, "home")
+        n = self.screws.shape[0]
+        self.limits = np.asarray(self.limits, dtype=np.float64).reshape(n, 2)
+        self.link_frames = np.asarray(self.link_frames, dtype=np.float64).reshape(n + 1, 4, 4)
+        if len(self.joint_names) != n or len(self.joint_types) != n:
+            raise ValueError(
+                f"robot {self.name!r}: {n} screws but {len(self.joint_names)} names and {len(self.joint_types)} types"
+            )
+
+    @property
+    def dof(self) -> int:
+        return self.screws.shape[0]
+
+    @property
+    def body_screws(self) -> np.ndarray:
+        """B_i = Ad_{M⁻¹} S_i."""
+        from ..screws import transform_twist
+        from ..se3 import inv_se3
+
+        return transform_twist(inv_se3(self.home), self.screws)
+
+    def fk(self, theta) -> np.ndarray:
+        """End-effector pose T(θ) = exp([S_1]θ_1)⋯exp([S_n]θ_n) M."""
+        return fk_space(self.home, self.screws, theta)
+
+    def jacobian(self, theta) -> np.ndarray:
+        return jacobian_space(self.screws, theta)
+
+    def fk_jacobian(self, theta):
+        return fk_jacobian_space(self.home, self.screws, theta)
+
+    def frames(self, theta) -> np.ndarray:
+        """Poses (..., n + 1, 4, 4) of link_frames at θ."""
+        theta = as_array(theta, "theta", (self.dof,))
+        R, p = _joint_exps(self.screws, theta)
+        out = []
+        for i, (Ra, pa) in enumerate(_space_product(R, p, self.dof)):
+            if i == 0:
+                continue
+            F = self.link_frames[i - 1]
+            out.append(_compose(Ra @ F[:3, :3], np.einsum("...ij,j->...i", Ra, F[:3, 3]) + pa))
+        out.append(fk_space(self.home, self.screws, theta))
+        return np.stack(out, axis=-3) if self.dof else self.home[None].copy()
+
+    def clip(self, theta) -> np.ndarray:
+        return np.clip(theta, self.limits[:, 0], self.limits[:, 1])
+
+
+def axis_points(screws: np.ndarray) -> np.ndarray:
+    """A point on each joint axis at home: the one nearest the previous joint's point (origin first);
+    prismatic joints (ω = 0) keep the previous point."""
+    pts, prev = [], np.zeros(3)
+    for S in screws:
+        w, v = S[:3], S[3:]
+        nw = np.linalg.norm(w)
+        if nw < 1e-12:
+            pts.append(prev.copy())
+            continue
+        q0 = np.cross(w, v) / nw**2
+        d = w / nw
+        q = q0 + d * np.dot(prev - q0, d)
+        pts.append(q)
+        prev = q
+    return np.array(pts).reshape(-1, 3)
+
+
+def frames_on_axes(screws: np.ndarray, home: np.ndarray) -> np.ndarray:
+    """link_frames for a model given only by screws: identity rotation at axis_points, then M."""
+    n = screws.shape[0]
+    F = np.tile(np.eye(4), (n + 1, 1, 1))
+    F[:n, :3, 3] = axis_points(screws)
+    F[n] = home
+    return F

@@ -1,0 +1,116 @@
+"""se(3) and SE(3): twists as 4×4 matrices, the exponential and logarithm, inverse, adjoints.
+
+Twists are V = (ω, v) ∈ ℝ⁶; the matrix form is [V] = [[[ω], v], [0, 0]].
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ._checks import as_array, as_transform
+from .so3 import _exp_so3, _log_so3, _series, _skew, rodrigues_coefficients
+
+
+def hat(V) -> np.ndarray:
+    """[V] = [[[ω], v], [0, 0]] ∈ se(3) for V = (ω, v)."""
+    V = as_array(V, "V", (6,))
+    out = np.zeros(V.shape[:-1] + (4, 4))
+    out[..., :3, :3] = _skew(V[..., :3])
+    out[..., :3, 3] = V[..., 3:]
+    return out
+
+
+def vee(X) -> np.ndarray:
+    """V = (ω, v) of a matrix [V] ∈ se(3) (the antisymmetric part of its rotation block is used)."""
+    X = as_array(X, "X", (4, 4))
+    W = X[..., :3, :3]
+    w = 0.5 * np.stack([W[..., 2, 1] - W[..., 1, 2], W[..., 0, 2] - W[..., 2, 0], W[..., 1, 0] - W[..., 0, 1]], -1)
+    return np.concatenate([w, X[..., :3, 3]], axis=-1)
+
+
+def _exp_rp(V: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(R, p) of exp([V]): R = exp([ω]), p = (I + B[ω] + C[ω]²) v."""
+    w, v = V[..., :3], V[..., 3:]
+    theta = np.sqrt(np.einsum("...i,...i->...", w, w))
+    A, B, C, c = rodrigues_coefficients(theta)
+    R = _exp_so3(w, A, B, c)
+    wxv = np.cross(w, v)
+    p = v + B[..., None] * wxv + C[..., None] * np.cross(w, wxv)
+    return R, p
+
+
+def _compose(R: np.ndarray, p: np.ndarray) -> np.ndarray:
+    T = np.zeros(R.shape[:-2] + (4, 4))
+    T[..., :3, :3] = R
+    T[..., :3, 3] = p
+    T[..., 3, 3] = 1.0
+    return T
+
+
+def exp_se3(V) -> np.ndarray:
+    """T = exp([V]) for exponential coordinates V = Sθ:
+    R = exp([ω]), p = (I + ((1 - cosθ)/θ²)[ω] + ((θ - sinθ)/θ³)[ω]²) v, θ = |ω|."""
+    V = as_array(V, "V", (6,))
+    return _compose(*_exp_rp(V))
+
+
+def _log_rp(R: np.ndarray, p: np.ndarray) -> np.ndarray:
+    w, theta = _log_so3(R)
+    t2 = theta * theta
+    small = theta < 0.1
+    safe = np.where(small, 1.0, theta)
+    half = 0.5 * safe
+    D = np.where(
+        small,
+        _series(t2, (1 / 12, 1 / 720, 1 / 30240, 1 / 1209600)),
+        (1.0 - half * np.cos(half) / np.sin(half)) / (safe * safe),
+    )
+    wxp = np.cross(w, p)
+    v = p - 0.5 * wxp + D[..., None] * np.cross(w, wxp)
+    return np.concatenate([w, v], axis=-1)
+
+
+def log_se3(T) -> np.ndarray:
+    """V = (ω, v) with exp([V]) = T, |ω| ∈ [0, π]:
+    v = (I - ½[ω] + ((1 - (θ/2)cot(θ/2))/θ²)[ω]²) p."""
+    T = as_transform(T, "T")
+    return _log_rp(T[..., :3, :3], T[..., :3, 3])
+
+
+def inv_se3(T) -> np.ndarray:
+    """T⁻¹ = [[Rᵀ, -Rᵀp], [0, 1]]."""
+    T = as_transform(T, "T")
+    Rt = np.swapaxes(T[..., :3, :3], -1, -2)
+    return _compose(Rt, -np.einsum("...ij,...j->...i", Rt, T[..., :3, 3]))
+
+
+def _adjoint(R: np.ndarray, p: np.ndarray) -> np.ndarray:
+    out = np.zeros(R.shape[:-2] + (6, 6))
+    out[..., :3, :3] = R
+    out[..., 3:, 3:] = R
+    out[..., 3:, :3] = _skew(p) @ R
+    return out
+
+
+def adjoint(T) -> np.ndarray:
+    """Ad_T = [[R, 0], [[p]R, R]], so that [Ad_T V] = T [V] T⁻¹."""
+    T = as_transform(T, "T")
+    return _adjoint(T[..., :3, :3], T[..., :3, 3])
+
+
+def ad(V) -> np.ndarray:
+    """ad_V = [[[ω], 0], [[v], [ω]]], so that ad_V1 V2 = [V1, V2] = [V1][V2] - [V2][V1]."""
+    V = as_array(V, "V", (6,))
+    W, Vv = _skew(V[..., :3]), _skew(V[..., 3:])
+    out = np.zeros(V.shape[:-1] + (6, 6))
+    out[..., :3, :3] = W
+    out[..., 3:, 3:] = W
+    out[..., 3:, :3] = Vv
+    return out
+
+
+def _apply_adjoint(R: np.ndarray, p: np.ndarray, V: np.ndarray) -> np.ndarray:
+    """Ad_(R,p) V = (Rω, p × Rω + Rv) without forming the 6×6 matrix."""
+    Rw = np.einsum("...ij,...j->...i", R, V[..., :3])
+    Rv = np.einsum("...ij,...j->...i", R, V[..., 3:])
+    return np.concatenate([Rw, np.cross(p, Rw) + Rv], axis=-1)
