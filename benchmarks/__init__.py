@@ -1,0 +1,1 @@
+"""Benchmarks: ``python3 -m benchmarks`` prints one table per ``bench_*.py`` module."""

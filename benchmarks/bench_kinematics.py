@@ -1,0 +1,83 @@
+"""Kinematics speed on the UR5 of Modern Robotics Example 4.5: µs per configuration, batched vs a loop.
+
+For each N, the batched call gets all N configurations at once; the loop calls the function once per
+configuration (timed over the first min(N, 1000) of them, since its cost per configuration does not
+depend on N). Each figure is the best of several repeats, so it reflects the code, not the neighbours.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+import screwcore as sc
+
+SIZES = (1, 100, 10_000)
+LOOP_MAX = 1000
+# (operation, N) -> target in µs per configuration (batched)
+TARGETS = {
+    ("fk_space + jacobian_space", 10_000): 1.5,
+    ("fk_space + jacobian_space", 1): 60.0,
+    ("exp_se3", 10_000): 0.3,
+    ("log_se3", 10_000): 0.3,
+}
+
+
+def best_seconds(fn, budget: float = 0.15, repeats: int = 5) -> float:
+    """Best wall time of one call of fn, over `repeats` rounds of about `budget` seconds each."""
+    fn()
+    start = time.perf_counter()
+    fn()
+    once = max(time.perf_counter() - start, 1e-7)
+    calls = max(1, int(budget / repeats / once))
+    best = float("inf")
+    for _ in range(repeats):
+        start = time.perf_counter()
+        for _ in range(calls):
+            fn()
+        best = min(best, (time.perf_counter() - start) / calls)
+    return best
+
+
+def _cases(robot, rng, N):
+    M, S = robot.home, robot.screws
+    theta = rng.uniform(-np.pi, np.pi, (N, S.shape[0]))
+    V = rng.normal(size=(N, 6))
+    V[:, :3] *= rng.uniform(0, np.pi, (N, 1)) / np.linalg.norm(V[:, :3], axis=1, keepdims=True)
+    T = sc.exp_se3(V)
+
+    def fk_plus_jac(th):
+        return sc.fk_space(M, S, th), sc.jacobian_space(S, th)
+
+    return [
+        ("fk_space + jacobian_space", fk_plus_jac, theta),
+        ("fk_jacobian_space", lambda th: sc.fk_jacobian_space(M, S, th), theta),
+        ("exp_se3", sc.exp_se3, V),
+        ("log_se3", sc.log_se3, T),
+    ]
+
+
+def table():
+    robot = sc.load_robot("ur5")
+    rng = np.random.default_rng(0)
+    rows = []
+    by_op: dict[str, list] = {}
+    for N in SIZES:
+        for op, fn, data in _cases(robot, rng, N):
+            batched = best_seconds(lambda fn=fn, data=data: fn(data)) / N * 1e6
+            few = data[: min(N, LOOP_MAX)]
+
+            def loop(fn=fn, few=few):
+                for x in few:
+                    fn(x)
+
+            looped = best_seconds(loop, repeats=3) / len(few) * 1e6
+            target = TARGETS.get((op, N))
+            verdict = "" if target is None else f"≤ {target:g}: {'met' if batched <= target else 'NOT met'}"
+            by_op.setdefault(op, []).append([op, N, batched, looped, looped / batched, verdict])
+    for op_rows in by_op.values():
+        rows.extend(op_rows)
+    title = "screwcore kinematics, UR5 (Modern Robotics Example 4.5): µs per configuration"
+    header = ["operation", "N", "batched µs", "loop µs", "speed-up", "target (batched µs)"]
+    return title, header, rows
