@@ -1,0 +1,110 @@
+"""The `screwlab` command: serve the app, or open one page directly.
+
+Every subcommand is one function below that adds its parser and sets `run`; add new ones to SUBCOMMANDS.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+
+from .server import DEFAULT_HOST, DEFAULT_PORT
+
+DESCRIPTION = """\
+screwlab: a browser laboratory for screw theory.
+
+Without a subcommand it serves the home screen on http://127.0.0.1:8080 (open it in a browser);
+the home screen lists the twist playground, the wrench playground, the robot view and the lessons.
+A subcommand opens one page directly. Each takes --host and --port; a busy port is replaced by the
+next free one, and the URL actually used is printed. Stop with Ctrl-C.
+"""
+
+
+def _net(parser: argparse.ArgumentParser, defaults: bool) -> None:
+    d = (lambda v: v) if defaults else (lambda v: argparse.SUPPRESS)
+    parser.add_argument("--host", default=d(DEFAULT_HOST), help=f"address to bind (default {DEFAULT_HOST})")
+    parser.add_argument(
+        "--port", type=int, default=d(DEFAULT_PORT), help=f"port (default {DEFAULT_PORT}; 0 picks a free one)"
+    )
+
+
+def serve(args: argparse.Namespace, start: str = "home", params: dict | None = None) -> int:
+    """Start the App, print its URL, and serve until Ctrl-C."""
+    from .server import App
+
+    try:
+        app = App(host=args.host, port=args.port, start=start, start_params=params)
+    except OSError as exc:
+        print(f"screwlab: cannot serve on {args.host}:{args.port}: {exc}", file=sys.stderr)
+        return 1
+    if args.port not in (0, app.port):
+        print(f"screwlab: port {args.port} is busy; using port {app.port} instead", flush=True)
+    print(f"screwlab: serving {start} on {app.url}  (Ctrl-C to stop)", flush=True)
+    try:
+        while True:
+            time.sleep(3600)
+    except KeyboardInterrupt:
+        print("screwlab: stopped", flush=True)
+    finally:
+        app.stop()
+    return 0
+
+
+def _home(args) -> int:
+    return serve(args, "home")
+
+
+def _playground(sub) -> None:
+    p = sub.add_parser("playground", help="the twist playground: a screw axis, its field and motion")
+    _net(p, False)
+    p.set_defaults(run=lambda a: serve(a, "playground"))
+
+
+def _wrench(sub) -> None:
+    p = sub.add_parser("wrench", help="the wrench playground: force, point of application, couple")
+    _net(p, False)
+    p.set_defaults(run=lambda a: serve(a, "wrench"))
+
+
+def _robot(sub) -> None:
+    p = sub.add_parser("robot", help="the robot view: joint sliders, joint screws, Jacobian, manipulability")
+    p.add_argument("robot", nargs="?", default="ur5", help="a shipped robot name (e.g. ur5, planar_3r) or a file path")
+    _net(p, False)
+    p.set_defaults(run=_run_robot)
+
+
+def _run_robot(args) -> int:
+    import screwcore as sc
+
+    try:
+        robot = sc.load_robot(args.robot)
+    except (ValueError, OSError) as exc:
+        msg = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        print(f"screwlab: cannot load robot {args.robot!r}: {msg}", file=sys.stderr)
+        return 2
+    return serve(args, "robot", {"robot": robot})
+
+
+SUBCOMMANDS = [_playground, _wrench, _robot]
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="screwlab", description=DESCRIPTION, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
+    _net(parser, True)
+    parser.set_defaults(run=_home)
+    sub = parser.add_subparsers(title="subcommands", metavar="COMMAND")
+    for add in SUBCOMMANDS:
+        add(sub)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    return int(args.run(args) or 0)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

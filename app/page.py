@@ -1,0 +1,122 @@
+"""Pages: one screen in one browser tab, and the guard every GUI callback goes through."""
+
+from __future__ import annotations
+
+import functools
+import logging
+import threading
+from typing import TYPE_CHECKING, Any
+
+import viser
+
+if TYPE_CHECKING:
+    from .server import App
+
+log = logging.getLogger("screwlab")
+
+PAGES: dict[str, type[Page]] = {}
+
+
+def register_page(cls: type[Page]) -> type[Page]:
+    """Class decorator: add a Page subclass to PAGES under its `key`."""
+    if not getattr(cls, "key", ""):
+        raise ValueError(f"page class {cls.__name__} has no key")
+    PAGES[cls.key] = cls
+    return cls
+
+
+def notify_error(client: viser.ClientHandle, title: str, exc: BaseException | str) -> None:
+    """Show a red notification to this tab only."""
+    body = exc if isinstance(exc, str) else (f"{type(exc).__name__}: {exc}" if str(exc) else type(exc).__name__)
+    try:
+        client.add_notification(title=title, body=body, color="red", auto_close_seconds=10.0)
+    except Exception:  # the tab may have gone away
+        log.exception("could not notify client %s", getattr(client, "client_id", "?"))
+
+
+def guarded(client: viser.ClientHandle, fn=None, *, title: str = "Something went wrong", lock=None):
+    """Wrap a GUI callback so an exception is logged and shown to `client` as a notification.
+
+    Usable as guarded(client, fn) or as a decorator @guarded(client). With `lock`, the call runs under it
+    (callbacks then recompute from the current `.value`s, so a late thread cannot leave a stale picture).
+    """
+    if fn is None:
+        return lambda f: guarded(client, f, title=title, lock=lock)
+
+    @functools.wraps(fn)
+    def wrapper(*args, **kwargs):
+        try:
+            if lock is None:
+                return fn(*args, **kwargs)
+            with lock:
+                return fn(*args, **kwargs)
+        except Exception as exc:
+            log.exception("callback %s failed for client %s", getattr(fn, "__name__", fn), client.client_id)
+            notify_error(client, title, exc)
+            return None
+
+    return wrapper
+
+
+class Page:
+    """One screen in ONE browser tab.
+
+    `__init__` builds the GUI under `client.gui` (inside `self.panel`, a folder) and the scene under
+    `client.scene` (below the node `self.root`, named "/<key>"). `close()` removes both, plus anything
+    registered with `own(...)`, so another page can open in the same tab.
+    """
+
+    key: str = ""
+    title: str = ""
+    menu: bool = False
+    order: int = 100
+    description: str = ""
+
+    def __init__(self, client: viser.ClientHandle, app: App | None = None, **params: Any):
+        self.client = client
+        self.app = app
+        self.params = params
+        self.scene = client.scene
+        self.gui = client.gui
+        self.lock = threading.RLock()
+        self.closed = False
+        self._owned: list[Any] = []
+        self.root_name = "/" + (self.key or "page")
+        self.root = self.scene.add_frame(self.root_name, show_axes=False)
+        self.panel = self.gui.add_folder(self.title or self.key or "Page")
+
+    def name(self, *parts: str) -> str:
+        """A scene-node name below this page's root."""
+        return "/".join((self.root_name, *parts))
+
+    def guard(self, fn=None, *, title: str | None = None):
+        """guarded() for this page's client, run under the page lock. Usable as a decorator."""
+        return guarded(self.client, fn, title=title or f"{self.title or self.key}: error", lock=self.lock)
+
+    def on(self, handle, fn):
+        """Register fn as the guarded, locked on_update / on_click callback of a GUI handle."""
+        register = handle.on_click if hasattr(handle, "on_click") and not hasattr(handle, "on_update") else None
+        register = register or handle.on_update
+        register(self.guard(fn))
+        return handle
+
+    def own(self, handle):
+        """Register an extra handle (created outside self.root / self.panel) for removal on close()."""
+        self._owned.append(handle)
+        return handle
+
+    def notify(self, title: str, body: str, color: str = "red") -> None:
+        self.client.add_notification(title=title, body=body, color=color, auto_close_seconds=8.0)
+
+    def close(self) -> None:
+        with self.lock:
+            if self.closed:
+                return
+            self.closed = True
+            for h in [*reversed(self._owned), self.panel, self.root]:
+                try:
+                    if not getattr(getattr(h, "_impl", None), "removed", False):
+                        h.remove()
+                except Exception:
+                    log.debug("remove failed for %r", h, exc_info=True)
+            self._owned.clear()

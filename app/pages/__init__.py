@@ -1,0 +1,1 @@
+"""The app's own pages (importing this registers them)."""

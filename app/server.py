@@ -1,0 +1,139 @@
+"""The App: one viser server, one Page per browser tab."""
+
+from __future__ import annotations
+
+import logging
+import threading
+from typing import Any
+
+import viser
+
+from .page import PAGES, Page, guarded, notify_error, register_page
+
+log = logging.getLogger("screwlab")
+
+DEFAULT_HOST = "127.0.0.1"
+DEFAULT_PORT = 8080
+
+
+def _load_pages() -> None:
+    """Import the modules that register pages (the app's own, then the lessons if present)."""
+    from . import pages  # noqa: F401
+
+    try:
+        import lessons.pages  # noqa: F401
+    except ModuleNotFoundError as exc:
+        if exc.name not in ("lessons", "lessons.pages"):
+            raise
+
+
+class App:
+    """Owns the ViserServer; every new tab opens `start` (a PAGES key) with `start_params`."""
+
+    def __init__(
+        self,
+        host: str = DEFAULT_HOST,
+        port: int = DEFAULT_PORT,
+        start: str = "home",
+        start_params: dict[str, Any] | None = None,
+        verbose: bool = False,
+    ):
+        _load_pages()
+        if start not in PAGES:
+            raise ValueError(f"start: no page {start!r} (known: {', '.join(sorted(PAGES))})")
+        self.start = start
+        self.start_params = dict(start_params or {})
+        self.requested_port = port
+        self.server = viser.ViserServer(host=host, port=port, verbose=verbose)
+        self.pages: dict[int, Page] = {}
+        self._nav: dict[int, Any] = {}
+        self._lock = threading.Lock()
+        self.server.on_client_connect(self._on_connect)
+        self.server.on_client_disconnect(self._on_disconnect)
+
+    @property
+    def host(self) -> str:
+        return self.server.get_host()
+
+    @property
+    def port(self) -> int:
+        return self.server.get_port()
+
+    @property
+    def url(self) -> str:
+        return f"http://{self.host}:{self.port}"
+
+    def _on_connect(self, client: viser.ClientHandle) -> None:
+        client.gui.configure_theme(show_share_button=False, control_width="medium")
+        client.scene.configure_environment_map(None)
+        try:
+            self.open(client, self.start, **self.start_params)
+        except Exception as exc:
+            log.exception("opening %r failed", self.start)
+            notify_error(client, f"Could not open {self.start}", exc)
+            if self.start != "home":
+                self.open(client, "home")
+
+    def _on_disconnect(self, client: viser.ClientHandle) -> None:
+        with self._lock:
+            self.pages.pop(client.client_id, None)
+            self._nav.pop(client.client_id, None)
+
+    def page(self, client: viser.ClientHandle | int) -> Page | None:
+        """The page open in a tab."""
+        cid = client if isinstance(client, int) else client.client_id
+        return self.pages.get(cid)
+
+    def open(self, client: viser.ClientHandle, key: str, **params: Any) -> Page:
+        """Close the tab's current page and open PAGES[key](client, self, **params)."""
+        if key not in PAGES:
+            raise ValueError(f"key: no page {key!r}")
+        cid = client.client_id
+        with self._lock:
+            old = self.pages.pop(cid, None)
+            nav = self._nav.pop(cid, None)
+        if old is not None:
+            old.close()
+        if nav is not None:
+            nav.remove()
+        with client.atomic():
+            if key != "home":
+                nav = client.gui.add_button("Home", icon=viser.Icon.HOME)
+                nav.on_click(guarded(client, lambda _: self.open(client, "home"), title="Could not go home"))
+            else:
+                nav = None
+            page = PAGES[key](client, self, **params)
+        with self._lock:
+            self.pages[cid] = page
+            if nav is not None:
+                self._nav[cid] = nav
+        return page
+
+    def stop(self) -> None:
+        self.server.stop()
+
+
+@register_page
+class HomePage(Page):
+    """The start screen: a button for every page registered with menu=True."""
+
+    key = "home"
+    title = "screwlab"
+
+    def __init__(self, client, app=None, **params):
+        super().__init__(client, app, **params)
+        entries = sorted((c for c in PAGES.values() if c.menu), key=lambda c: (c.order, c.title))
+        with self.panel:
+            self.gui.add_markdown(
+                "**screwlab**: screw theory you can see and move. Twists V = (ω, v), wrenches F = (m, f)."
+            )
+            self.buttons = {}
+            for cls in entries:
+                b = self.gui.add_button(cls.title, hint=cls.description or None)
+                b.on_click(self.guard(lambda _, k=cls.key: self._go(k)))
+                self.buttons[cls.key] = b
+
+    def _go(self, key: str) -> None:
+        if self.app is None:
+            raise RuntimeError("no app to open pages with")
+        self.app.open(self.client, key)
