@@ -72,3 +72,23 @@ __all__ = [
 from .robots import Robot, RobotFileError, load_robot, shipped_robots  # noqa: E402
 
 __all__ += ["Robot", "RobotFileError", "load_robot", "shipped_robots"]
+
+from .dualquat import (  # noqa: E402
+    decoupled_interp,
+    dualquat_conj,
+    dualquat_from_se3,
+    dualquat_mul,
+    dualquat_to_se3,
+    sclerp,
+    sclerp_axis,
+)
+
+__all__ += [
+    "decoupled_interp",
+    "dualquat_conj",
+    "dualquat_from_se3",
+    "dualquat_mul",
+    "dualquat_to_se3",
+    "sclerp",
+    "sclerp_axis",
+]
