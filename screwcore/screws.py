@@ -76,11 +76,10 @@ def twist_from_screw(point, direction, pitch, magnitude=1.0) -> np.ndarray:
     if np.any(n == 0):
         raise ValueError("direction must be a non-zero vector")
     s = d / n[..., None]
-    inf = np.isinf(h)
-    hf = np.where(inf, 0.0, h)[..., None]
-    rotating = np.concatenate([s, -np.cross(s, q) + hf * s], axis=-1)
-    translating = np.concatenate([np.zeros_like(s), s], axis=-1) * np.ones_like(rotating)
-    return np.asarray(mag)[..., None] * np.where(inf[..., None], translating, rotating)
+    inf = np.isinf(h)[..., None]
+    v = np.where(inf, s, -np.cross(s, q) + np.where(inf, 0.0, h[..., None]) * s)
+    w, v = np.broadcast_arrays(np.where(inf, 0.0, s), v)
+    return mag[..., None] * np.concatenate([w, v], axis=-1)
 
 
 def point_velocity(V, points) -> np.ndarray:

@@ -7,6 +7,7 @@ import numpy as np
 from ._checks import as_array, check_rotation
 
 _SMALL = 0.1  # below this angle the Taylor series are used (truncation < 1e-17)
+_PI_NOISE = 1e-14  # |sinθ·n_k| below this is rounding noise: the rotation is by π exactly
 
 
 def skew(w) -> np.ndarray:
@@ -97,15 +98,18 @@ def _log_so3(R: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     col = col - cos_t[..., None] * (np.arange(3) == k[..., None])
     dk = np.take_along_axis(diag, k[..., None], axis=-1)[..., 0]
     n = col / np.sqrt(np.maximum(dk * (1.0 - cos_t), 1e-300))[..., None]
-    # The sign of n_k comes from sinθ·n_k; at θ = π exactly, n_k > 0 by convention.
+    # The sign of n_k comes from sinθ·n_k; when that is rounding noise (θ = π), n_k > 0 by convention.
     ak = np.take_along_axis(a, k[..., None], axis=-1)[..., 0]
-    n = n * np.where(ak < 0, -1.0, 1.0)[..., None]
+    n = n * np.where(ak < -_PI_NOISE, -1.0, 1.0)[..., None]
     w = np.where((cos_t < 0)[..., None], n * theta[..., None], w_near)
     return w, theta
 
 
 def log_so3(R) -> np.ndarray:
-    """w with exp([w]) = R and |w| ∈ [0, π]; at θ = π the axis component of largest magnitude is positive."""
+    """w with exp([w]) = R and |w| ∈ [0, π].
+
+    At θ = π (sinθ below 1e-14) the axis ±n is ambiguous; the sign is chosen so that n_k > 0 for the k of
+    the largest diagonal entry of (R + Rᵀ)/2, i.e. the axis component of largest magnitude is positive."""
     R = as_array(R, "R", (3, 3))
     check_rotation(R, "R")
     return _log_so3(R)[0]

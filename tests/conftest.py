@@ -1,0 +1,41 @@
+"""Shared test settings and fixtures.
+
+The UR5 here is written from the published numbers of Modern Robotics Example 4.5 (Lynch & Park 2017),
+independently of assets/robots/ur5.yaml.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, settings
+
+settings.register_profile(
+    "screwlab", max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow], derandomize=False
+)
+settings.load_profile("screwlab")
+
+W1, W2, L1, L2, H1, H2 = 0.109, 0.082, 0.425, 0.392, 0.089, 0.095
+UR5_M = np.array([[-1.0, 0, 0, L1 + L2], [0, 0, 1, W1 + W2], [0, 1, 0, H1 - H2], [0, 0, 0, 1]])
+UR5_S = np.array(
+    [
+        [0, 0, 1, 0, 0, 0],
+        [0, 1, 0, -H1, 0, 0],
+        [0, 1, 0, -H1, 0, L1],
+        [0, 1, 0, -H1, 0, L1 + L2],
+        [0, 0, -1, -W1, L1 + L2, 0],
+        [0, 1, 0, H2 - H1, 0, L1 + L2],
+    ],
+    dtype=float,
+)
+
+
+@pytest.fixture(scope="session")
+def ur5():
+    """(M, S) of the UR5, Modern Robotics Example 4.5."""
+    return UR5_M.copy(), UR5_S.copy()
+
+
+@pytest.fixture
+def rng():
+    return np.random.default_rng(12345)
