@@ -56,7 +56,9 @@ def twists(bound: float = 5.0):
 
 def exp_coordinates():
     """Exponential coordinates V = (θ ŝ, v) with θ = |ω| ∈ [0, π) (special angles included)."""
-    return st.builds(lambda s, t, v: np.concatenate([s * t, v]), unit3(), angles().filter(lambda t: t < math.pi), vec(3))
+    return st.builds(
+        lambda s, t, v: np.concatenate([s * t, v]), unit3(), angles().filter(lambda t: t < math.pi), vec(3)
+    )
 
 
 def joint_screws(max_joints: int = 6):
@@ -73,6 +75,4 @@ def joint_screws(max_joints: int = 6):
 
 def robots(max_joints: int = 6):
     """(M, S, theta) for a random serial chain."""
-    return joint_screws(max_joints).flatmap(
-        lambda S: st.tuples(transforms(), st.just(S), vec(S.shape[0], math.pi))
-    )
+    return joint_screws(max_joints).flatmap(lambda S: st.tuples(transforms(), st.just(S), vec(S.shape[0], math.pi)))

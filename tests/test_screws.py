@@ -71,7 +71,9 @@ def test_twist_from_screw_and_screw_axis_invert_each_other(s, q, h, mag):
         assert axis.pitch == pytest.approx(h, abs=1e-12)
         closest = q - np.dot(q, s) * s  # the axis point nearest the origin
         np.testing.assert_allclose(axis.point, closest, atol=1e-12)
-    np.testing.assert_allclose(sc.twist_from_screw(axis.point, axis.direction, axis.pitch, axis.magnitude), V, atol=1e-11)
+    np.testing.assert_allclose(
+        sc.twist_from_screw(axis.point, axis.direction, axis.pitch, axis.magnitude), V, atol=1e-11
+    )
 
 
 @given(twists().filter(lambda V: np.linalg.norm(V) > 1e-3))

@@ -1,0 +1,294 @@
+"""The UR5 robot view driven over the websocket as a browser would: server time and bytes per slider update.
+
+`screwlab robot ur5` runs as a subprocess on 127.0.0.1. A raw websocket client speaks viser's protocol
+(subprotocol ``viser-v<version>``; it sends a ViewerCameraMessage so the server counts it as a connected
+tab; every server frame is [8 B msgpack size][8 B compressed size][zstd msgpack][binary buffers]). It turns
+the velocity field on (and gives the joint rates non-zero values so the field is not all zero), then moves
+the first joint slider with GuiUpdateMessages, one at a time, waiting after each until the server has been
+quiet for QUIET_S.
+
+Per update: server time = the server's own `timestampSec` stamp on the last frame the update caused
+(perf_counter, CLOCK_MONOTONIC on Linux, shared by both processes) minus the moment the client sent the
+update; round trip = the moment the client received that frame minus the moment it sent the update; bytes
+= the websocket payload bytes of the frames the update caused.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import os
+import shutil
+import socket
+import subprocess
+import sys
+import time
+import urllib.request
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import msgspec
+import numpy as np
+import viser
+import zstandard
+
+ROOT = Path(__file__).resolve().parent.parent
+UPDATES = 200
+WARMUP = 10
+QUIET_S = 0.08  # > 4 viser message windows (1/60 s each)
+UPDATE_TIMEOUT_S = 5.0
+START_TIMEOUT_S = 90.0
+MIN_ARROWS = 1000
+TARGETS = {"median_ms": 5.0, "p95_ms": 15.0, "kb": 40.0}
+FIELD_WORDS = ("field",)
+RATE_WORDS = ("rate", "θ̇", "dot", "speed", "velocity")
+
+
+def app_command(*args: str) -> list[str]:
+    """`screwlab ARGS` as a user types it, or `python3 -m app.cli ARGS` when the console script is absent."""
+    exe = shutil.which("screwlab")
+    return [exe, *args] if exe else [sys.executable, "-m", "app.cli", *args]
+
+
+def free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def start_app(args: list[str], port: int, timeout: float = START_TIMEOUT_S) -> subprocess.Popen:
+    """Start the app (output to a log file) and wait until its page answers on 127.0.0.1:port."""
+    log = open(os.path.join(os.environ.get("TMPDIR", "/tmp"), f"screwlab_bench_{port}.log"), "w")  # noqa: SIM115
+    proc = subprocess.Popen(
+        [*app_command(*args), "--host", "127.0.0.1", "--port", str(port)],
+        cwd=ROOT,
+        stdout=log,
+        stderr=subprocess.STDOUT,
+        env={**os.environ, "PYTHONUNBUFFERED": "1"},
+    )
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if proc.poll() is not None:
+            raise RuntimeError(f"the app exited with code {proc.returncode}; see {log.name}")
+        try:
+            with urllib.request.urlopen(f"http://127.0.0.1:{port}/", timeout=2) as r:
+                if r.status == 200:
+                    return proc
+        except OSError:
+            time.sleep(0.3)
+    proc.kill()
+    raise RuntimeError(f"the app did not answer on port {port} within {timeout:.0f} s; see {log.name}")
+
+
+def stop_app(proc: subprocess.Popen) -> None:
+    proc.terminate()
+    try:
+        proc.wait(10)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        proc.wait(10)
+
+
+def decode_frame(frame: bytes) -> tuple[dict, list[memoryview]]:
+    """One server frame -> (its msgpack payload, its binary buffers)."""
+    inner_len = int.from_bytes(frame[:8], "little")
+    comp_len = int.from_bytes(frame[8:16], "little")
+    payload = msgspec.msgpack.decode(
+        zstandard.ZstdDecompressor().decompress(frame[16 : 16 + comp_len], max_output_size=inner_len)
+    )
+    buffers, offset, view = [], 16 + comp_len, memoryview(frame)
+    for n in payload["binaryBufferLengths"]:
+        offset += (8 - offset % 8) % 8
+        buffers.append(view[offset : offset + n])
+        offset += n
+    return payload, buffers
+
+
+CAMERA = {
+    "type": "ViewerCameraMessage",
+    "wxyz": (1.0, 0.0, 0.0, 0.0),
+    "position": (2.0, -2.0, 1.5),
+    "fov": 1.3,
+    "near": 0.01,
+    "far": 1000.0,
+    "image_height": 800,
+    "image_width": 1280,
+    "look_at": (0.0, 0.0, 0.3),
+    "up_direction": (0.0, 0.0, 1.0),
+}
+
+
+@dataclass
+class Tab:
+    """What a browser tab knows: the GUI components, and the arrow nodes with their count and visibility."""
+
+    gui: dict[str, dict] = field(default_factory=dict)  # uuid -> {"type", "label", "value", "props", "order"}
+    arrows: dict[str, int] = field(default_factory=dict)  # node name -> number of arrows
+    visible: dict[str, bool] = field(default_factory=dict)
+    updated: set[str] = field(default_factory=set)  # scene nodes updated since last reset
+
+    def apply(self, payload: dict, buffers: list[memoryview]) -> None:
+        for m in payload["messages"]:
+            t = m["type"]
+            if t.startswith("Gui") and "props" in m and "uuid" in m and "value" in m:
+                p = m["props"]
+                self.gui[m["uuid"]] = {"type": t, "label": p.get("label") or "", "value": m["value"], "props": p}
+            elif t == "GuiUpdateMessage" and m["uuid"] in self.gui and "value" in m["updates"]:
+                self.gui[m["uuid"]]["value"] = m["updates"]["value"]
+            elif t == "GuiRemoveMessage":
+                self.gui.pop(m["uuid"], None)
+            elif t == "ArrowMessage":
+                self.arrows[m["name"]] = _count(m["props"]["points"], buffers)
+                self.updated.add(m["name"])
+            elif t == "SceneNodeUpdateMessage":
+                if m["name"] in self.arrows and "points" in m["updates"]:
+                    self.arrows[m["name"]] = _count(m["updates"]["points"], buffers)
+                self.updated.add(m["name"])
+            elif t == "SetSceneNodeVisibilityMessage":
+                self.visible[m["name"]] = m["visible"]
+            elif t == "RemoveSceneNodeMessage":
+                self.arrows.pop(m["name"], None)
+
+    def shown_arrows(self) -> int:
+        """Arrows in visible nodes (a node is hidden if it or any parent is hidden)."""
+
+        def shown(name: str) -> bool:
+            parts = name.split("/")
+            return all(self.visible.get("/".join(parts[:i]) or "/", True) for i in range(2, len(parts) + 1))
+
+        return sum(n for name, n in self.arrows.items() if shown(name))
+
+    def controls(self, kind: str, words: tuple[str, ...] = ()) -> list[dict]:
+        items = sorted(
+            ({"uuid": u, **c} for u, c in self.gui.items() if c["type"] == kind),
+            key=lambda c: c["props"].get("order", 0),
+        )
+        if words:
+            items = [c for c in items if any(w in c["label"].lower() for w in words)]
+        return items
+
+
+def _count(placeholder, buffers) -> int:
+    if isinstance(placeholder, dict) and "__binary_index" in placeholder:
+        return buffers[placeholder["__binary_index"]].nbytes // (6 * np.dtype(placeholder["dtype"]).itemsize)
+    return len(placeholder)
+
+
+class Client:
+    """A raw websocket client acting as one browser tab."""
+
+    def __init__(self, ws):
+        self.ws = ws
+        self.tab = Tab()
+
+    async def send(self, message: dict) -> float:
+        t = time.perf_counter()
+        await self.ws.send(msgspec.msgpack.encode(message))
+        return t
+
+    async def drain(self, quiet: float = QUIET_S, timeout: float = UPDATE_TIMEOUT_S) -> list[tuple[float, int, float]]:
+        """Receive until the server has been quiet for `quiet` s: [(received at, bytes, server stamp)]."""
+        frames, deadline = [], time.perf_counter() + timeout
+        while time.perf_counter() < deadline:
+            try:
+                frame = await asyncio.wait_for(self.ws.recv(), quiet)
+            except TimeoutError:
+                break
+            received = time.perf_counter()
+            payload, buffers = decode_frame(frame)
+            self.tab.apply(payload, buffers)
+            frames.append((received, len(frame), float(payload["timestampSec"])))
+        return frames
+
+    async def set_value(self, uuid: str, value) -> tuple[float, list]:
+        sent = await self.send({"type": "GuiUpdateMessage", "uuid": uuid, "updates": {"value": value}})
+        return sent, await self.drain()
+
+
+async def drive(port: int, updates: int = UPDATES) -> dict:
+    import websockets
+
+    url = f"ws://127.0.0.1:{port}"
+    async with websockets.connect(url, subprotocols=[f"viser-v{viser.__version__}"], max_size=None) as ws:
+        c = Client(ws)
+        await c.send(CAMERA)
+        await c.drain(quiet=1.5, timeout=60)
+        boxes = c.tab.controls("GuiCheckboxMessage", FIELD_WORDS)
+        if not boxes:
+            raise RuntimeError("the robot view has no checkbox whose label mentions the velocity field")
+        for box in boxes:
+            if not box["value"]:
+                await c.set_value(box["uuid"], True)
+        sliders = c.tab.controls("GuiSliderMessage")
+        rates = [s for s in sliders if any(w in s["label"].lower() for w in RATE_WORDS)]
+        for k, r in enumerate(rates):  # non-zero joint rates, so the end-effector twist and its field are not zero
+            lo, hi = r["props"]["min"], r["props"]["max"]
+            await c.set_value(r["uuid"], float(np.clip(0.3 + 0.1 * k, lo, hi)))
+        joints = [s for s in sliders if s not in rates]
+        if not joints:
+            raise RuntimeError("the robot view has no joint slider")
+        joint = joints[0]
+        arrows = c.tab.shown_arrows()
+        lo, hi, step = joint["props"]["min"], joint["props"]["max"], joint["props"]["step"] or 0.01
+        mid, span = 0.5 * (lo + hi), 0.25 * (hi - lo)
+        values = mid + span * np.sin(np.linspace(0, 4 * np.pi, updates + WARMUP, endpoint=False) + 0.1)
+        values = np.round(values / step) * step
+        server_ms, round_ms, nbytes, frames_per, field_updates = [], [], [], [], 0
+        for k, v in enumerate(values):
+            c.tab.updated.clear()
+            sent, frames = await c.set_value(joint["uuid"], float(v))
+            if not frames:
+                raise RuntimeError(f"no scene message after setting {joint['label']!r} to {v}")
+            if k < WARMUP:
+                continue
+            server_ms.append(1e3 * (frames[-1][2] - sent))
+            round_ms.append(1e3 * (frames[-1][0] - sent))
+            nbytes.append(sum(f[1] for f in frames))
+            frames_per.append(len(frames))
+            field_updates += any(n in c.tab.updated for n in c.tab.arrows)
+        return {
+            "joint": joint["label"],
+            "arrows": arrows,
+            "server_ms": np.array(server_ms),
+            "round_ms": np.array(round_ms),
+            "bytes": np.array(nbytes),
+            "frames": np.array(frames_per),
+            "field_updates": field_updates,
+        }
+
+
+def measure(updates: int = UPDATES) -> dict:
+    port = free_port()
+    proc = start_app(["robot", "ur5"], port)
+    try:
+        return asyncio.run(asyncio.wait_for(drive(port, updates), timeout=600))
+    finally:
+        stop_app(proc)
+
+
+def table():
+    r = measure()
+    s, rt, b = r["server_ms"], r["round_ms"], r["bytes"] / 1024
+    n = len(s)
+
+    def ok(x, target):
+        return "yes" if x <= target else "NO"
+
+    rows = [
+        ["arrows in the shown velocity field", r["arrows"], f">= {MIN_ARROWS}", ok(-r["arrows"], -MIN_ARROWS)],
+        ["updates that changed the field", f"{r['field_updates']}/{n}", "all", ok(n - r["field_updates"], 0)],
+        ["server time, median (ms)", float(np.median(s)), f"<= {TARGETS['median_ms']}", ok(np.median(s), 5.0)],
+        ["server time, p95 (ms)", float(np.percentile(s, 95)), f"<= {TARGETS['p95_ms']}", ok(np.percentile(s, 95), 15)],
+        ["round trip, median (ms)", float(np.median(rt)), "", ""],
+        ["round trip, p95 (ms)", float(np.percentile(rt, 95)), "", ""],
+        ["KB sent per update, median", float(np.median(b)), f"<= {TARGETS['kb']}", ok(np.median(b), 40.0)],
+        ["KB sent per update, max", float(np.max(b)), f"<= {TARGETS['kb']}", ok(np.max(b), 40.0)],
+        ["frames per update, median", float(np.median(r["frames"])), "", ""],
+    ]
+    title = f"UR5 robot view over the websocket: {n} updates of slider {r['joint']!r}, field on"
+    return title, ["quantity", "measured", "target", "met"], rows
+
+
+if __name__ == "__main__":
+    from benchmarks.__main__ import format_table
+
+    print(format_table(*table()))
