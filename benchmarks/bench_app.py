@@ -204,6 +204,15 @@ class Client:
         return sent, await self.drain()
 
 
+def sweep(lo: float, hi: float, step: float, n: int) -> np.ndarray:
+    """n slider values going back and forth over the middle half of [lo, hi]; consecutive values differ."""
+    half = max(1, int(0.25 * (hi - lo) / step))  # steps from the middle to either end of the sweep
+    stride = max(1, min(half, (4 * half) // 40))  # about 40 updates per back-and-forth
+    i = (np.arange(n) * stride) % (4 * half)
+    tri = np.where(i <= 2 * half, i, 4 * half - i)  # 0 .. 2*half .. 0
+    return 0.5 * (lo + hi) + (tri - half) * step
+
+
 async def drive(port: int, updates: int = UPDATES) -> dict:
     import websockets
 
@@ -229,9 +238,7 @@ async def drive(port: int, updates: int = UPDATES) -> dict:
         joint = joints[0]
         arrows = c.tab.shown_arrows()
         lo, hi, step = joint["props"]["min"], joint["props"]["max"], joint["props"]["step"] or 0.01
-        mid, span = 0.5 * (lo + hi), 0.25 * (hi - lo)
-        values = mid + span * np.sin(np.linspace(0, 4 * np.pi, updates + WARMUP, endpoint=False) + 0.1)
-        values = np.round(values / step) * step
+        values = sweep(lo, hi, step, updates + WARMUP)
         server_ms, round_ms, nbytes, frames_per, field_updates = [], [], [], [], 0
         for k, v in enumerate(values):
             c.tab.updated.clear()
