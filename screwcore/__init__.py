@@ -92,3 +92,33 @@ __all__ += [
     "sclerp",
     "sclerp_axis",
 ]
+
+from .screw_systems import (  # noqa: E402
+    Cylindroid,
+    PencilScrews,
+    ScrewSpan,
+    ScrewSystemClass,
+    classify_screws,
+    cylindroid,
+    cylindroid_screws,
+    reciprocal_twists,
+    reciprocal_wrenches,
+    screw_span,
+    twist_to_wrench,
+    wrench_to_twist,
+)
+
+__all__ += [
+    "Cylindroid",
+    "PencilScrews",
+    "ScrewSpan",
+    "ScrewSystemClass",
+    "classify_screws",
+    "cylindroid",
+    "cylindroid_screws",
+    "reciprocal_twists",
+    "reciprocal_wrenches",
+    "screw_span",
+    "twist_to_wrench",
+    "wrench_to_twist",
+]
