@@ -188,12 +188,14 @@ def _ellipsoid(Jpart: np.ndarray) -> np.ndarray:
 
 
 def manipulability(J) -> Manipulability:
-    """Singular values, Yoshikawa's measure, condition number and velocity ellipsoids of J (..., 6, n)."""
+    """Singular values, Yoshikawa's measure, condition number and velocity ellipsoids of J (..., 6, n).
+
+    J counts as singular (condition = inf) when σ_min ≤ max(6, n)·ε·σ_max, numpy's rank tolerance."""
     J = as_array(J, "J", (6, None))
     sv = np.linalg.svd(J, compute_uv=False)
-    smin = sv[..., -1]
-    with np.errstate(divide="ignore"):
-        cond = np.where(smin > 1e-300, sv[..., 0] / np.maximum(smin, 1e-300), np.inf)
+    smax, smin = sv[..., 0], sv[..., -1]
+    singular = smin <= max(J.shape[-2:]) * np.finfo(np.float64).eps * smax
+    cond = np.where(singular, np.inf, smax / np.where(singular, 1.0, smin))
     return Manipulability(sv, np.prod(sv, axis=-1), cond, _ellipsoid(J[..., 3:, :]), _ellipsoid(J[..., :3, :]))
 
 
