@@ -122,3 +122,29 @@ __all__ += [
     "twist_to_wrench",
     "wrench_to_twist",
 ]
+
+from .parallel import (  # noqa: E402
+    Singularity,
+    StewartLegs,
+    StewartPlatform,
+    actuator_forces,
+    leg_lengths,
+    line_matrix,
+    mobility,
+    singularity_measure,
+    stewart_legs,
+    stewart_platform,
+)
+
+__all__ += [
+    "Singularity",
+    "StewartLegs",
+    "StewartPlatform",
+    "actuator_forces",
+    "leg_lengths",
+    "line_matrix",
+    "mobility",
+    "singularity_measure",
+    "stewart_legs",
+    "stewart_platform",
+]
