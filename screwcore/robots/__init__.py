@@ -1,6 +1,20 @@
-"""Robot models: a Robot holds POE screws, home pose, joints and limits; loaders read files."""
+"""Robot models: a Robot holds POE screws, home pose, joints and limits; loaders read files;
+lint says what is wrong with the screws; singularity_report explains a singular configuration."""
 
+from .example_data import example_robots
+from .lint import Finding, SingularityReport, lint, lint_robot, singularity_report
 from .loading import load_robot, shipped_robots
 from .model import Robot, RobotFileError
 
-__all__ = ["Robot", "RobotFileError", "load_robot", "shipped_robots"]
+__all__ = [
+    "Finding",
+    "Robot",
+    "RobotFileError",
+    "SingularityReport",
+    "example_robots",
+    "lint",
+    "lint_robot",
+    "load_robot",
+    "shipped_robots",
+    "singularity_report",
+]

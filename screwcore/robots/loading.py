@@ -1,4 +1,9 @@
-"""load_robot: one entry point for every robot file format and shipped name."""
+"""load_robot: one entry point for every robot file format and shipped name.
+
+Formats: URDF (.urdf, see urdf.py), Denavit–Hartenberg tables (YAML/JSON with a `dh` key, see dh.py)
+and screw lists (YAML/JSON with `home`/`M` and `joints`, or `S`/`B` arrays). Names: a shipped robot
+("ur5", see shipped_robots()) or "example:NAME" from the optional example-robot-data package.
+"""
 
 from __future__ import annotations
 
@@ -10,36 +15,64 @@ import numpy as np
 from .model import Robot, RobotFileError, frames_on_axes
 
 ASSETS = Path(__file__).resolve().parents[2] / "assets" / "robots"
-JOINT_TYPES = ("revolute", "prismatic")
+JOINT_TYPES = ("revolute", "prismatic", "continuous")
+SUFFIXES = (".yaml", ".yml", ".json", ".urdf")
 
 
 def shipped_robots() -> dict[str, Path]:
     """Names of the robots in assets/robots (file stem -> path)."""
-    return {p.stem: p for p in sorted(ASSETS.glob("*")) if p.suffix in (".yaml", ".yml", ".json", ".urdf")}
+    return {p.stem: p for p in sorted(ASSETS.glob("*")) if p.suffix in SUFFIXES}
 
 
-def load_robot(path_or_name) -> Robot:
-    """Load a robot from a screw-list, DH (YAML/JSON) or URDF file, or a shipped name such as "ur5"."""
+def resolve_path(path_or_name) -> Path:
+    """The file behind a path, a shipped name or an "example:NAME"; RobotFileError if there is none."""
     name = str(path_or_name)
+    if name.startswith("example:"):
+        from .example_data import example_robot_path
+
+        return example_robot_path(name[len("example:") :])
     shipped = shipped_robots()
-    if name in shipped and not Path(name).exists():
-        path = shipped[name]
-    else:
-        path = Path(name)
+    path = shipped[name] if name in shipped and not Path(name).exists() else Path(name)
     if not path.exists():
         known = ", ".join(shipped) or "none"
-        raise RobotFileError(f"{path}: no such file (shipped robots: {known})")
+        raise RobotFileError(f"{path}: no such file (shipped robots: {known}; or example:NAME)")
     if path.is_dir():
         raise RobotFileError(f"{path}: is a directory, not a robot file")
+    return path
+
+
+def load_robot(path_or_name, base_link: str | None = None, tip_link: str | None = None, meshes: bool = True) -> Robot:
+    """Load a robot from a screw-list, DH (YAML/JSON) or URDF file, a shipped name such as "ur5",
+    or "example:ur5" (example-robot-data). base_link / tip_link choose the chain of a URDF (defaults:
+    the root and the end of the longest chain); meshes=False skips loading a URDF's meshes.
+    Raises RobotFileError (a ValueError) whose one-line message names the file and the element."""
+    path = resolve_path(path_or_name)
     suffix = path.suffix.lower()
-    if suffix in (".yaml", ".yml", ".json"):
-        data = read_mapping(path)
-        return robot_from_mapping(data, path)
-    raise RobotFileError(f"{path}: unknown robot file type {suffix!r} (use .yaml, .yml, .json or .urdf)")
+    if suffix == ".urdf":
+        from .urdf import robot_from_urdf
+
+        return robot_from_urdf(path, base_link=base_link, tip_link=tip_link, meshes=meshes)
+    if suffix == ".xacro":
+        raise RobotFileError(f"{path}: xacro is not read directly; expand it first (xacro {path.name} > out.urdf)")
+    if suffix not in (".yaml", ".yml", ".json"):
+        raise RobotFileError(f"{path}: unknown robot file type {suffix!r} (use .yaml, .yml, .json or .urdf)")
+    if base_link is not None or tip_link is not None:
+        raise RobotFileError(f"{path}: base_link and tip_link apply to URDF files only")
+    data = read_mapping(path)
+    return robot_from_mapping(data, path)
+
+
+def read_text(path: Path) -> str:
+    try:
+        return path.read_text(encoding="utf-8")
+    except UnicodeDecodeError as exc:
+        raise RobotFileError(f"{path}: not UTF-8 text (byte {exc.start})") from None
+    except OSError as exc:
+        raise RobotFileError(f"{path}: cannot read: {exc.strerror or exc}") from None
 
 
 def read_mapping(path: Path) -> dict:
-    text = path.read_text(encoding="utf-8")
+    text = read_text(path)
     try:
         if path.suffix.lower() == ".json":
             data = json.loads(text)
@@ -48,7 +81,8 @@ def read_mapping(path: Path) -> dict:
 
             data = yaml.safe_load(text)
     except Exception as exc:  # the parsers' own errors carry line and column
-        raise RobotFileError(f"{path}: malformed {path.suffix[1:].upper()}: {exc}".replace("\n", " ")) from None
+        msg = " ".join(str(exc).split())
+        raise RobotFileError(f"{path}: malformed {path.suffix[1:].upper()}: {msg}") from None
     if not isinstance(data, dict):
         raise RobotFileError(f"{path}: top level must be a mapping, got {type(data).__name__}")
     return data
@@ -64,9 +98,12 @@ def numbers(value, path: Path, where: str, shape: tuple[int, ...]) -> np.ndarray
             return [walk(e, f"{loc}[{i}]") for i, e in enumerate(x)]
         return float(x)
 
-    arr = np.asarray(walk(value, where), dtype=np.float64) if isinstance(value, (list, tuple)) else None
-    if arr is None:
+    try:
         arr = np.asarray(walk(value, where), dtype=np.float64)
+    except ValueError as exc:  # ragged nesting
+        if isinstance(exc, RobotFileError):
+            raise
+        raise RobotFileError(f"{path}: {where}: rows of different lengths") from None
     if arr.shape != shape:
         raise RobotFileError(f"{path}: {where}: expected shape {shape}, got {arr.shape}")
     if not np.isfinite(arr).all():
@@ -74,55 +111,116 @@ def numbers(value, path: Path, where: str, shape: tuple[int, ...]) -> np.ndarray
     return arr
 
 
+def limits_entry(value, path: Path, where: str) -> np.ndarray:
+    """[lower, upper] or null (unlimited: ±inf)."""
+    if value is None:
+        return np.array([-np.inf, np.inf])
+    return numbers(value, path, where, (2,))
+
+
+def joint_type(value, path: Path, where: str) -> tuple[str, bool]:
+    """(type, continuous) from a file's joint type: revolute, prismatic or continuous (revolute, unlimited)."""
+    if value not in JOINT_TYPES:
+        raise RobotFileError(f"{path}: {where}: unknown joint type {value!r} (use revolute, prismatic or continuous)")
+    return ("revolute", True) if value == "continuous" else (value, False)
+
+
 def robot_from_mapping(data: dict, path: Path) -> Robot:
-    if "joints" not in data:
-        raise RobotFileError(f"{path}: missing 'joints' (a screw list needs 'home' and 'joints')")
-    return screw_list(data, path)
+    if "dh" in data:
+        from .dh import robot_from_dh
+
+        return robot_from_dh(data, path)
+    if "joints" in data or "S" in data or "B" in data:
+        return screw_list(data, path)
+    raise RobotFileError(f"{path}: no 'joints', 'S', 'B' or 'dh' key (a screw list needs 'home' and 'joints')")
+
+
+def home_matrix(data: dict, path: Path) -> tuple[np.ndarray, str]:
+    keys = [k for k in ("home", "M") if k in data]
+    if not keys:
+        raise RobotFileError(f"{path}: missing 'home' (the 4×4 end-effector pose M at θ = 0)")
+    if len(keys) == 2:
+        raise RobotFileError(f"{path}: give either 'home' or 'M', not both")
+    return numbers(data[keys[0]], path, keys[0], (4, 4)), keys[0]
 
 
 def screw_list(data: dict, path: Path) -> Robot:
-    """A screw list: home (M, 4×4), frame ('space' or 'body'), joints with name, type, screw, limits."""
-    if "home" not in data:
-        raise RobotFileError(f"{path}: missing 'home' (the 4×4 end-effector pose M at θ = 0)")
-    home = numbers(data["home"], path, "home", (4, 4))
-    frame = data.get("frame", "space")
+    """A screw list: home (M, 4×4); either joints [{name, type, screw, limits}] with frame 'space' or 'body',
+    or arrays S (space) / B (body) (n, 6) with optional joint_names, joint_types, limits."""
+    home, home_key = home_matrix(data, path)
+    if "joints" in data:
+        if "S" in data or "B" in data:
+            raise RobotFileError(f"{path}: give either 'joints' or an 'S'/'B' array, not both")
+        frame = data.get("frame", "space")
+        names, types, continuous, screws, limits = joints_list(data["joints"], path)
+    else:
+        if "S" in data and "B" in data:
+            raise RobotFileError(f"{path}: give either 'S' (space screws) or 'B' (body screws), not both")
+        key = "S" if "S" in data else "B"
+        frame = "space" if key == "S" else "body"
+        if data.get("frame", frame) != frame:
+            raise RobotFileError(f"{path}: frame: {data['frame']!r} contradicts '{key}' ({frame} screws)")
+        names, types, continuous, screws, limits = screw_arrays(data, key, path)
     if frame not in ("space", "body"):
         raise RobotFileError(f"{path}: frame: must be 'space' or 'body', got {frame!r}")
-    joints = data["joints"]
-    if not isinstance(joints, list) or not joints:
-        raise RobotFileError(f"{path}: joints: must be a non-empty list")
-    names, types, screws, limits = [], [], [], []
-    for i, j in enumerate(joints):
-        loc = f"joints[{i}]"
-        if not isinstance(j, dict):
-            raise RobotFileError(f"{path}: {loc}: must be a mapping with name, type, screw")
-        names.append(str(j.get("name", f"joint{i + 1}")))
-        jt = j.get("type", "revolute")
-        if jt not in JOINT_TYPES:
-            raise RobotFileError(f"{path}: {loc}.type: unknown joint type {jt!r} (use revolute or prismatic)")
-        types.append(jt)
-        if "screw" not in j:
-            raise RobotFileError(f"{path}: {loc}: missing 'screw' (ω, v)")
-        screws.append(numbers(j["screw"], path, f"{loc}.screw", (6,)))
-        lim = j.get("limits")
-        limits.append(numbers(lim, path, f"{loc}.limits", (2,)) if lim is not None else (-np.inf, np.inf))
-    S = np.array(screws)
-    from ..se3 import _adjoint, as_transform
-
-    try:
-        as_transform(home, "home")
-    except ValueError as exc:
-        raise RobotFileError(f"{path}: home: {exc}") from None
+    S = np.array(screws, dtype=np.float64).reshape(-1, 6)
     if frame == "body":
+        from ..se3 import _adjoint
+
         S = S @ _adjoint(home[:3, :3], home[:3, 3]).T
+    from .lint import se3_problem
+
+    problem = se3_problem(home)
+    warnings = [f"{path}: {home_key}: {problem}"] if problem else []
     return Robot(
         name=str(data.get("name", path.stem)),
         screws=S,
         home=home,
         joint_names=names,
         joint_types=types,
-        limits=np.array(limits, dtype=np.float64),
+        limits=np.array(limits, dtype=np.float64).reshape(-1, 2),
         link_frames=frames_on_axes(S, home),
         source=str(data.get("source", "")),
         path=str(path),
+        warnings=warnings,
+        continuous=continuous,
     )
+
+
+def joints_list(joints, path: Path):
+    if not isinstance(joints, list) or not joints:
+        raise RobotFileError(f"{path}: joints: must be a non-empty list")
+    names, types, continuous, screws, limits = [], [], [], [], []
+    for i, j in enumerate(joints):
+        loc = f"joints[{i}]"
+        if not isinstance(j, dict):
+            raise RobotFileError(f"{path}: {loc}: must be a mapping with name, type, screw")
+        names.append(str(j.get("name", f"joint{i + 1}")))
+        jt, cont = joint_type(j.get("type", "revolute"), path, f"{loc}.type")
+        types.append(jt)
+        continuous.append(cont)
+        if "screw" not in j:
+            raise RobotFileError(f"{path}: {loc}: missing 'screw' (ω, v)")
+        screws.append(numbers(j["screw"], path, f"{loc}.screw", (6,)))
+        limits.append(limits_entry(j.get("limits"), path, f"{loc}.limits"))
+    return names, types, continuous, screws, limits
+
+
+def screw_arrays(data: dict, key: str, path: Path):
+    raw = data[key]
+    if not isinstance(raw, list) or not raw:
+        raise RobotFileError(f"{path}: {key}: must be a non-empty list of 6-vectors")
+    n = len(raw)
+    screws = list(numbers(raw, path, key, (n, 6)))
+
+    def per_joint(name, default):
+        value = data.get(name, default)
+        if not isinstance(value, list) or len(value) != n:
+            raise RobotFileError(f"{path}: {name}: must be a list of {n} entries (one per screw in {key})")
+        return value
+
+    names = [str(x) for x in per_joint("joint_names", [f"joint{i + 1}" for i in range(n)])]
+    raw_types = per_joint("joint_types", ["revolute"] * n)
+    parsed = [joint_type(t, path, f"joint_types[{i}]") for i, t in enumerate(raw_types)]
+    limits = [limits_entry(v, path, f"limits[{i}]") for i, v in enumerate(per_joint("limits", [None] * n))]
+    return names, [t for t, _ in parsed], [c for _, c in parsed], screws, limits

@@ -6,7 +6,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .._checks import as_array, as_transform
+from .._checks import as_array
 from ..kinematics import _joint_exps, _space_product, fk_jacobian_space, fk_space, jacobian_space
 from ..se3 import _compose
 
@@ -23,6 +23,15 @@ class Robot:
     joint_types: "revolute" or "prismatic"; limits (n, 2): lower, upper (±inf when unlimited);
     link_frames (n + 1, 4, 4): home pose of the link frame after joint i (on joint i's axis),
     the last one the end-effector M. At θ, frame i is exp([S_1]θ_1)⋯exp([S_i]θ_i) link_frames[i].
+
+    home is stored as given (only its shape and finiteness are checked), so that a file whose M is not
+    in SE(3) still loads and screwcore.robots.lint can report it; fk refuses such an M.
+    continuous[i]: joint i is revolute without limits by design (a URDF "continuous" joint).
+    link_names (n + 1): names of the link frames (URDF link names, or generated).
+    meshes: link-frame index -> list of (trimesh.Trimesh, T_frame_mesh); index -1 is the base (space frame),
+    so a mesh's pose at θ is frames(θ)[i] @ T_frame_mesh (T_frame_mesh alone for -1).
+    reference_fk: θ (..., n) -> (..., 4, 4) from the file's own kinematics (yourdfpy for URDF, the DH
+    product for DH tables), or None; reference names it.
     """
 
     name: str
@@ -37,11 +46,21 @@ class Robot:
     meshes: dict = field(default_factory=dict)  # link-frame index -> list of (trimesh, T_frame_mesh)
     warnings: list[str] = field(default_factory=list)
     reference_fk: object = None  # optional callable theta -> (4, 4) from the file's own kinematics
+    reference: str = ""
+    continuous: list = None
+    link_names: list = None
 
     def __post_init__(self):
         self.screws = as_array(self.screws, "screws", (6,)).reshape(-1, 6)
-        self.home = as_transform(self.home, "home")
+        self.home = as_array(self.home, "home", (4, 4)).reshape(4, 4)
         n = self.screws.shape[0]
+        self.joint_names = [str(x) for x in self.joint_names]
+        self.joint_types = [str(x) for x in self.joint_types]
+        self.continuous = [False] * n if self.continuous is None else [bool(c) for c in self.continuous]
+        if self.link_names is None:
+            self.link_names = [f"link{i + 1}" for i in range(n)] + ["end_effector"]
+        if len(self.continuous) != n or len(self.link_names) != n + 1:
+            raise ValueError(f"robot {self.name!r}: continuous needs {n} entries and link_names {n + 1}")
         self.limits = np.asarray(self.limits, dtype=np.float64).reshape(n, 2)
         self.link_frames = np.asarray(self.link_frames, dtype=np.float64).reshape(n + 1, 4, 4)
         if len(self.joint_names) != n or len(self.joint_types) != n:
