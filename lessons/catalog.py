@@ -1,0 +1,54 @@
+"""The course: every Lesson subclass defined in a module of lessons/course/, ordered by number."""
+
+from __future__ import annotations
+
+import importlib
+import pkgutil
+from functools import lru_cache
+
+from .lesson import Lesson
+
+
+@lru_cache(maxsize=1)
+def lessons() -> tuple[type[Lesson], ...]:
+    """All lessons, found by importing every module in lessons.course, sorted by number.
+
+    Raises ValueError if two lessons share an id or a number, or a lesson lacks id/title/number.
+    """
+    from . import course
+
+    found: list[type[Lesson]] = []
+    for info in sorted(pkgutil.iter_modules(course.__path__), key=lambda i: i.name):
+        if info.name.startswith("_"):
+            continue
+        module = importlib.import_module(f"{course.__name__}.{info.name}")
+        for obj in vars(module).values():
+            if isinstance(obj, type) and issubclass(obj, Lesson) and obj.__module__ == module.__name__ and obj.id:
+                found.append(obj)
+    for cls in found:
+        if not (cls.title and cls.number > 0):
+            raise ValueError(f"lesson {cls.id!r} ({cls.__module__}) needs a title and a number > 0")
+    for attr in ("id", "number"):
+        seen: dict = {}
+        for cls in found:
+            other = seen.setdefault(getattr(cls, attr), cls)
+            if other is not cls:
+                raise ValueError(
+                    f"lessons {other.__module__} and {cls.__module__} share the {attr} {getattr(cls, attr)!r}"
+                )
+    return tuple(sorted(found, key=lambda c: c.number))
+
+
+def get(lesson_id: str) -> type[Lesson]:
+    """The lesson with this id; ValueError listing the known ids otherwise."""
+    for cls in lessons():
+        if cls.id == lesson_id:
+            return cls
+    raise ValueError(f"lesson_id: no lesson {lesson_id!r} (known: {', '.join(c.id for c in lessons())})")
+
+
+def neighbours(lesson_id: str) -> tuple[type[Lesson] | None, type[Lesson] | None]:
+    """(previous, next) lesson in course order."""
+    all_ = lessons()
+    i = [c.id for c in all_].index(get(lesson_id).id)
+    return (all_[i - 1] if i > 0 else None, all_[i + 1] if i + 1 < len(all_) else None)

@@ -1,0 +1,193 @@
+"""Lesson 2: twists V = (ω, v), with v = −ω × q + hω."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+import screwcore as sc
+from lessons import params as rp
+from lessons import views
+from lessons.exercise import Exercise
+from lessons.latexfmt import TWIST, XYZ, num, vec
+from lessons.lesson import Lesson
+
+
+class HingeTwist(Exercise):
+    key = "hinge"
+    title = "The twist of a hinge"
+    labels = TWIST
+
+    def params(self, rng):
+        s = rp.axis(rng)
+        return {"s": s, "q": rp.perpendicular_point(rng, s), "rate": rp.nonzero_int(rng, -4, 4)}
+
+    def prompt(self, p):
+        return (
+            f"A revolute joint (pitch 0) turns about the axis through $q = {vec(p['q'])}$ along "
+            f"$\\hat s = {vec(p['s'])}$ at $\\dot\\theta = {num(p['rate'])}$ rad/s. "
+            "Find its twist $V = (\\omega, v)$ in the fixed frame."
+        )
+
+    def answer(self, p):
+        return sc.twist_from_screw(p["q"], p["s"], 0.0, p["rate"])
+
+    def hint(self, p):
+        return r"$\omega = \hat s\,\dot\theta$ and, for pitch zero, $v = -\omega \times q$."
+
+    def solution(self, p):
+        w = p["s"] * p["rate"]
+        return (
+            f"$\\omega = \\hat s\\,\\dot\\theta = {vec(w)}$, $\\omega \\times q = {vec(np.cross(w, p['q']))}$, "
+            f"so $v = -\\omega\\times q = {vec(-np.cross(w, p['q']))}$ and $V = {vec(self.answer(p))}$."
+        )
+
+
+class ScrewTwist(Exercise):
+    key = "screw"
+    title = "A screw joint"
+    labels = TWIST
+
+    def params(self, rng):
+        s = rp.axis(rng)
+        return {
+            "s": s,
+            "q": rp.perpendicular_point(rng, s),
+            "h": rp.choice(rng, [-1.0, -0.5, 0.25, 0.5, 1.0, 2.0]),
+            "rate": rp.nonzero_int(rng, -3, 3),
+        }
+
+    def prompt(self, p):
+        return (
+            f"A body screws along the axis through $q = {vec(p['q'])}$ with direction $\\hat s = {vec(p['s'])}$, "
+            f"pitch $h = {num(p['h'])}$ m/rad, turning at $\\dot\\theta = {num(p['rate'])}$ rad/s. Find $V$."
+        )
+
+    def answer(self, p):
+        return sc.twist_from_screw(p["q"], p["s"], p["h"], p["rate"])
+
+    def hint(self, p):
+        return r"$v = -\omega \times q + h\,\omega$ with $\omega = \hat s\,\dot\theta$."
+
+    def solution(self, p):
+        w = p["s"] * p["rate"]
+        return (
+            f"$\\omega = {vec(w)}$; $-\\omega\\times q = {vec(-np.cross(w, p['q']))}$ and "
+            f"$h\\omega = {vec(p['h'] * w)}$; their sum is $v$, so $V = {vec(self.answer(p))}$."
+        )
+
+
+class AxisPoint(Exercise):
+    key = "axis-point"
+    title = "Where is the axis?"
+    labels = XYZ
+
+    def params(self, rng):
+        s = rp.axis(rng)
+        q = rp.perpendicular_point(rng, s)
+        return {"V": sc.twist_from_screw(q, s, rp.choice(rng, [0.0, 0.0, 0.5, -1.0]), rp.nonzero_int(rng, -3, 3))}
+
+    def prompt(self, p):
+        return (
+            f"A body moves with the twist $V = {vec(p['V'])}$. Find the point $q$ of its screw axis "
+            "closest to the origin."
+        )
+
+    def answer(self, p):
+        return sc.screw_axis(p["V"]).point
+
+    def hint(self, p):
+        return (
+            r"Cross $\omega$ with $v = -\omega\times q + h\omega$: for $q \perp \omega$, "
+            r"$\omega \times v = |\omega|^2 q$."
+        )
+
+    def solution(self, p):
+        w, v = p["V"][:3], p["V"][3:]
+        return (
+            f"$\\omega \\times v = {vec(np.cross(w, v))}$ and $|\\omega|^2 = {num(w @ w)}$, "
+            f"so $q = \\omega\\times v / |\\omega|^2 = {vec(self.answer(p))}$."
+        )
+
+
+class Twists(Lesson):
+    id = "twists"
+    number = 2
+    title = "Twists"
+    summary = "A rigid body's velocity as one 6-vector V = (ω, v)."
+    exercises = (HingeTwist(), ScrewTwist(), AxisPoint())
+    text = r"""
+At any instant a moving rigid body has one angular velocity $\omega$ (rad/s), the same for all
+its points, and each point $p$ has its own linear velocity. Both fit into one six-vector, the
+**twist**
+
+$$V = (\omega, v) \in \mathbb{R}^6,$$
+
+where $v$ is the velocity of the body point that is passing through the origin of the fixed
+frame right now (the body need not extend that far: imagine it does). Knowing $V$ gives the
+velocity of every point, $v_p = v + \omega \times p$ (lesson 4).
+
+If the body turns at rate $\dot\theta$ about an axis through $q$ with unit direction $\hat s$,
+and slides along that axis by $h$ metres per radian (the pitch), then
+
+$$\omega = \hat s\,\dot\theta, \qquad v = -\omega \times q + h\,\omega .$$
+
+The first term is the velocity of the origin carried round the axis: the origin sits at $-q$
+relative to the axis point, so it moves with $\omega \times (0 - q)$. The second is the slide.
+
+**Example.** A hinge (pitch $0$) about $z$ through $q = (2, 0, 0)$ turning at 3 rad/s has
+$\omega = (0, 0, 3)$ and $v = -(0, 0, 3) \times (2, 0, 0) = (0, -6, 0)$: the body point at the
+origin, 2 m from the hinge, moves at 6 m/s in $-y$. So $V = (0, 0, 3, 0, -6, 0)$.
+
+In the scene the red line is the screw axis, the green arrow $\omega$, the blue arrow $v$ at the
+origin, split into $-\omega\times q$ (purple) and $h\omega$ (orange); the grey curve is the path
+the origin point would follow over one turn. The controls start at the example above.
+"""
+
+    def build(self):
+        self.az = self.slider("axis azimuth (°)", -180.0, 180.0, 5.0, 0.0)
+        self.el = self.slider("axis elevation (°)", -90.0, 90.0, 5.0, 90.0)
+        self.qx = self.slider("q_x (m)", -3.0, 3.0, 0.1, 2.0)
+        self.qy = self.slider("q_y (m)", -3.0, 3.0, 0.1, 0.0)
+        self.rate = self.slider("rate θ̇ (rad/s)", -5.0, 5.0, 0.1, 3.0)
+        self.h = self.slider("pitch h (m/rad)", -1.0, 1.0, 0.05, 0.0)
+        self.scale = self.slider("arrow scale", 0.05, 1.0, 0.05, 0.3)
+        self.values = self.readout()
+        self.axis = views.AxisLine(self.scene, self.name("axis"))
+        self.w_arrow = views.Arrows(self.scene, self.name("omega"), views.GREEN)
+        self.v_arrow = views.Arrows(self.scene, self.name("v"), views.BLUE)
+        self.parts = views.Arrows(self.scene, self.name("v-parts"), views.PURPLE, 0.01, 0.03, 0.06)
+        self.slide = views.Arrows(self.scene, self.name("v-slide"), views.ORANGE, 0.01, 0.03, 0.06)
+        self.path = views.Polyline(self.scene, self.name("path"))
+        self.origin = views.Points(self.scene, self.name("origin"))
+
+    def twist(self) -> np.ndarray:
+        az, el = math.radians(self.az.value), math.radians(self.el.value)
+        s = np.array([math.cos(el) * math.cos(az), math.cos(el) * math.sin(az), math.sin(el)])
+        q = np.array([self.qx.value, self.qy.value, 0.0])
+        return sc.twist_from_screw(q, s, self.h.value, self.rate.value), q, s
+
+    def update(self):
+        V, q, s = self.twist()
+        k = self.scale.value
+        w, v = V[:3], V[3:]
+        self.origin.update(np.zeros((1, 3)))
+        moving = bool(np.any(V != 0))
+        if moving:
+            ax = sc.screw_axis(V)
+            self.axis.update(ax.point, ax.direction, f"h = {ax.pitch:.2f} m/rad")
+            t = np.linspace(0.0, 2 * math.pi / abs(self.rate.value), 97)
+            self.path.update(sc.exp_se3(V * t[:, None])[:, :3, 3])
+        else:
+            self.axis.update(q, s, visible=False)
+            self.path.update(np.zeros((2, 3)), visible=False)
+        self.w_arrow.update(q, k * w)
+        self.v_arrow.update(np.zeros(3), k * v)
+        self.parts.update(np.zeros(3), -k * np.cross(w, q))
+        self.slide.update(-k * np.cross(w, q), k * self.h.value * w)
+        self.show(
+            self.values,
+            f"$\\omega = {vec(w, 3)}$ rad/s  \n$v = {vec(v, 3)}$ m/s  \n"
+            f"$V = {vec(V, 3)}$" + ("" if moving else " (at rest)"),
+        )

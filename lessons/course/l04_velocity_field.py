@@ -1,0 +1,216 @@
+"""Lesson 4: the helicoidal velocity field v_P = v + ω × p and its symmetry about the screw axis."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+import screwcore as sc
+from lessons import params as rp
+from lessons import views
+from lessons.exercise import Exercise
+from lessons.latexfmt import num, vec
+from lessons.lesson import Lesson
+
+V_LABELS = ("v_{P,x}", "v_{P,y}", "v_{P,z}")
+
+
+class PointVelocity(Exercise):
+    key = "point-velocity"
+    title = "Velocity of a body point"
+    labels = V_LABELS
+
+    def params(self, rng):
+        return {"V": rp.integers(rng, -3, 3, 6, nonzero=True), "p": rp.integers(rng, -2, 2)}
+
+    def prompt(self, p):
+        return (
+            f"A body moves with the twist $V = {vec(p['V'])}$. Find the velocity of its point at $p = {vec(p['p'])}$."
+        )
+
+    def answer(self, p):
+        return sc.point_velocity(p["V"], p["p"])
+
+    def hint(self, p):
+        return r"$v_P = v + \omega \times p$ with $\omega$ the first three and $v$ the last three components of $V$."
+
+    def solution(self, p):
+        w, v = p["V"][:3], p["V"][3:]
+        wxp = vec(np.cross(w, p["p"]))
+        return f"$\\omega\\times p = {wxp}$, so $v_P = {vec(v)} + {wxp} = {vec(self.answer(p))}$."
+
+
+class SpeedAtDistance(Exercise):
+    key = "speed"
+    title = "Speed at a distance from the axis"
+
+    def params(self, rng):
+        s = rp.axis(rng)
+        n = rp.axis(rng)
+        while abs(n @ s) > 0.5:
+            n = rp.axis(rng)
+        return {
+            "s": s,
+            "q": rp.perpendicular_point(rng, s, -2, 2),
+            "h": rp.choice(rng, [0.0, 0.5, 1.0, -1.0, 2.0]),
+            "rate": rp.nonzero_int(rng, -3, 3),
+            "r": float(rng.integers(1, 4)),
+            "n": n,
+            "c": float(rng.integers(-2, 3)),
+        }
+
+    def point(self, p) -> np.ndarray:
+        return p["q"] + p["r"] * p["n"] + p["c"] * p["s"]
+
+    def prompt(self, p):
+        return (
+            f"A body turns at {num(p['rate'])} rad/s about the axis through $q = {vec(p['q'])}$ along "
+            f"$\\hat s = {vec(p['s'])}$ with pitch $h = {num(p['h'])}$ m/rad. What is the speed (m/s) of its "
+            f"point at ${vec(self.point(p))}$?"
+        )
+
+    def answer(self, p):
+        V = sc.twist_from_screw(p["q"], p["s"], p["h"], p["rate"])
+        return np.float64(np.linalg.norm(sc.point_velocity(V, self.point(p))))
+
+    def hint(self, p):
+        return (
+            r"Only the distance $r$ from the axis matters: the velocity has $h|\omega|$ along the axis and "
+            r"$r|\omega|$ around it, at right angles."
+        )
+
+    def solution(self, p):
+        return (
+            f"The point is $r = {num(p['r'])}$ m from the axis, so the speed is "
+            f"$|\\omega|\\sqrt{{h^2 + r^2}} = {num(abs(p['rate']))}\\sqrt{{{num(p['h'] ** 2)} + {num(p['r'] ** 2)}}} "
+            f"= {num(self.answer(p))}$ m/s."
+        )
+
+
+class OriginFromPoint(Exercise):
+    key = "origin"
+    title = "From one point to the origin"
+    labels = ("v_x", "v_y", "v_z")
+
+    def params(self, rng):
+        return {
+            "w": rp.integers(rng, -2, 2, nonzero=True),
+            "p": rp.integers(rng, -2, 2, nonzero=True),
+            "vP": rp.integers(rng, -3, 3),
+        }
+
+    def prompt(self, p):
+        return (
+            f"A body has angular velocity $\\omega = {vec(p['w'])}$ and its point at $p = {vec(p['p'])}$ moves at "
+            f"$v_P = {vec(p['vP'])}$. Find $v$, the velocity of the body point at the origin (the last three "
+            "components of the twist)."
+        )
+
+    def answer(self, p):
+        # The same field, based at P: the origin is at 0 - p relative to P.
+        return sc.point_velocity(np.concatenate([p["w"], p["vP"]]), -p["p"])
+
+    def hint(self, p):
+        return r"From $v_P = v + \omega\times p$: $v = v_P - \omega\times p$."
+
+    def solution(self, p):
+        return (
+            f"$\\omega\\times p = {vec(np.cross(p['w'], p['p']))}$, so $v = v_P - \\omega\\times p = "
+            f"{vec(self.answer(p))}$."
+        )
+
+
+def _frame_about(direction: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Two unit vectors completing `direction` to a right-handed orthonormal frame."""
+    a = np.array([1.0, 0.0, 0.0]) if abs(direction[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
+    e1 = np.cross(direction, a)
+    e1 /= np.linalg.norm(e1)
+    return e1, np.cross(direction, e1)
+
+
+class VelocityField(Lesson):
+    id = "velocity-field"
+    number = 4
+    title = "The helicoidal velocity field"
+    summary = "v_P = v + ω × p: the same picture on every cylinder around the screw axis."
+    exercises = (PointVelocity(), SpeedAtDistance(), OriginFromPoint())
+    text = r"""
+A twist $V = (\omega, v)$ gives the velocity of every point of the body. The point passing
+through $p$ moves at
+
+$$v_P = v + \omega \times p ,$$
+
+because $v$ is the velocity of the point at the origin and $p$ sits at $p - 0$ from it. Write
+$v = -\omega\times q + h\omega$ (lesson 2) and this becomes
+
+$$v_P = h\,\omega + \omega \times (p - q).$$
+
+So the velocity of a point has a slide $h\omega$, the same for all points, plus a swirl
+$\omega \times (p - q)$ about the axis, perpendicular to both the axis and the line to it. At
+distance $r$ from the axis the two are at right angles and the speed is
+$|\omega|\sqrt{h^2 + r^2}$.
+
+This is a **helicoidal field**: it looks the same after turning about the screw axis or sliding
+along it. Points on a line parallel to the axis all share one velocity, all points on a cylinder
+about the axis have the same speed, each velocity is tangent to a helix of pitch $h$ about the
+axis, and the slowest points are those on the axis itself, moving at $|h\omega|$ (still, for a
+hinge). One more property, true of any rigid motion: two points $a$, $b$ have the same velocity
+component along the line joining them, $(v_A - v_B)\cdot(a - b) = 0$; the distance between
+them does not change.
+
+**In the scene:** blue arrows are $v_P$ at sample points: a grid, rings on a cylinder about the
+axis (equal lengths, turning with the ring), or a line crossing the axis (lengths growing with
+the distance). Change the pitch to tilt every arrow into a helix.
+"""
+
+    def build(self):
+        self.az = self.slider("axis azimuth (°)", -180.0, 180.0, 5.0, 0.0)
+        self.el = self.slider("axis elevation (°)", -90.0, 90.0, 5.0, 90.0)
+        self.qx = self.slider("axis point x (m)", -2.0, 2.0, 0.1, 0.0)
+        self.qy = self.slider("axis point y (m)", -2.0, 2.0, 0.1, 0.0)
+        self.rate = self.slider("rate |ω| (rad/s)", -3.0, 3.0, 0.1, 1.0)
+        self.h = self.slider("pitch h (m/rad)", -1.0, 1.0, 0.05, 0.2)
+        self.samples = self.dropdown("sample points", ("cylinder", "grid", "line across the axis"))
+        self.radius = self.slider("cylinder radius (m)", 0.2, 2.5, 0.1, 1.0)
+        self.scale = self.slider("arrow scale", 0.05, 1.0, 0.05, 0.3)
+        self.values = self.readout()
+        self.axis = views.AxisLine(self.scene, self.name("axis"), half_length=3.0)
+        self.arrows = views.Arrows(self.scene, self.name("field"), views.BLUE, 0.012, 0.035, 0.07)
+        self.points = views.Points(self.scene, self.name("points"), size=0.04)
+
+    def sample_points(self, q: np.ndarray, s: np.ndarray) -> np.ndarray:
+        kind = self.samples.value
+        if kind == "grid":
+            g = np.linspace(-2.0, 2.0, 5)
+            return np.stack(np.meshgrid(g, g, np.linspace(-1.0, 1.0, 3), indexing="ij"), -1).reshape(-1, 3)
+        e1, e2 = _frame_about(s)
+        if kind == "cylinder":
+            phi = np.linspace(0.0, 2 * math.pi, 12, endpoint=False)
+            heights = np.linspace(-1.5, 1.5, 4)
+            ring = self.radius.value * (np.cos(phi)[:, None] * e1 + np.sin(phi)[:, None] * e2)
+            return (q + ring[None] + heights[:, None, None] * s).reshape(-1, 3)
+        return q + np.linspace(-2.5, 2.5, 11)[:, None] * e1
+
+    def update(self):
+        az, el = math.radians(self.az.value), math.radians(self.el.value)
+        s = np.array([math.cos(el) * math.cos(az), math.cos(el) * math.sin(az), math.sin(el)])
+        q = np.array([self.qx.value, self.qy.value, 0.0])
+        V = sc.twist_from_screw(q, s, self.h.value, self.rate.value)
+        P = self.sample_points(q, s)
+        vP = sc.point_velocity(V, P)
+        self.points.update(P)
+        self.arrows.update(P, self.scale.value * vP)
+        self.radius.visible = self.samples.value == "cylinder"
+        if not np.any(V):
+            self.axis.update(q, s, visible=False)
+            self.show(self.values, "$V = 0$: every point is at rest.")
+            return
+        ax = sc.screw_axis(V)
+        self.axis.update(ax.point, ax.direction, f"h = {ax.pitch:.2f} m/rad")
+        speeds = np.linalg.norm(vP, axis=-1)
+        self.show(
+            self.values,
+            f"$V = {vec(V, 3)}$  \nspeed on the axis $|h\\omega| = {num(abs(ax.pitch * ax.magnitude), 3)}$ m/s; "
+            f"at the samples from ${num(speeds.min(), 3)}$ to ${num(speeds.max(), 3)}$ m/s",
+        )

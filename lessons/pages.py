@@ -1,0 +1,153 @@
+"""The lessons' two app pages: the table of contents ("lessons") and one lesson ("lesson", id=...).
+
+Importing this module registers both (app.server imports it when the app starts).
+"""
+
+from __future__ import annotations
+
+import html
+
+import numpy as np
+
+from app.page import Page, register_page
+
+from . import catalog, mathtext, progress
+from .exercise import Exercise
+from .lesson import Lesson
+
+
+def _safe(markdown_with_latex: str) -> str:
+    """Render trusted markdown+LaTeX (lesson text, prompts, feedback built from our own strings)."""
+    return mathtext.render(markdown_with_latex)
+
+
+@register_page
+class LessonMenuPage(Page):
+    """The table of contents: one button per lesson, with this tab's progress."""
+
+    key = "lessons"
+    title = "Lessons"
+    menu = True
+    order = 50
+    description = "A self-study course in screw theory, with live scenes and checked exercises."
+
+    def __init__(self, client, app=None, **params):
+        super().__init__(client, app, **params)
+        self.progress = progress.for_tab(client, app.server if app is not None else None)
+        self.buttons: dict[str, object] = {}
+        with self.panel:
+            self.gui.add_markdown(
+                "**A course in screw theory.** Every lesson has a live scene, controls and exercises whose "
+                f"answers are checked. Progress: {self.progress.summary()}."
+            )
+            for cls in catalog.lessons():
+                done, total = self.progress.count(cls.id)
+                mark = " ✓" if total and done == total else ""
+                b = self.gui.add_button(f"{cls.number}. {cls.title}{mark}", hint=cls.summary or None)
+                self.on(b, lambda _, i=cls.id: self.open_lesson(i))
+                self.buttons[cls.id] = b
+
+    def open_lesson(self, lesson_id: str) -> None:
+        if self.app is None:
+            raise RuntimeError("no app to open the lesson with")
+        self.app.open(self.client, "lesson", id=lesson_id)
+
+
+class ExerciseView:
+    """One exercise in the panel: prompt, answer field, Check, New numbers, Hint, Solution."""
+
+    def __init__(self, page: LessonPage, index: int, exercise: Exercise):
+        self.page, self.exercise, self.index = page, exercise, index
+        gui = page.gui
+        self.folder = gui.add_folder(self._label(), expand_by_default=index == 0)
+        with self.folder:
+            self.prompt = gui.add_markdown("")
+            self.answer = gui.add_text("answer", "", hint="a number, (x, y, z) vector or [a b; c d] matrix")
+            self.check_button = page.on(gui.add_button("Check"), lambda _: self.check())
+            self.feedback = gui.add_markdown("")
+            self.new_button = page.on(gui.add_button("New numbers"), lambda _: self.new_numbers())
+            self.hint_button = page.on(gui.add_button("Hint"), lambda _: self.reveal(self.hint))
+            self.solution_button = page.on(gui.add_button("Solution"), lambda _: self.reveal(self.solution))
+            self.hint = gui.add_markdown("", visible=False)
+            self.solution = gui.add_markdown("", visible=False)
+        self.new_numbers()
+
+    def _label(self) -> str:
+        solved = self.page.progress.is_solved(self.page.lesson_cls.id, self.exercise.key)
+        return f"Exercise {self.index + 1}: {self.exercise.title}" + (" ✓" if solved else "")
+
+    def new_numbers(self) -> None:
+        ex = self.exercise
+        self.params = ex.params(self.page.rng)
+        self.prompt.content = _safe(ex.prompt(self.params) + f"\n\nType {ex.expected(self.params)}.")
+        self.hint.content = _safe("**Hint.** " + ex.hint(self.params))
+        self.solution.content = _safe("**Solution.** " + ex.solution(self.params))
+        self.hint.visible = self.solution.visible = False
+        self.feedback.content = ""
+        self.answer.value = ""
+
+    def check(self):
+        fb = self.exercise.check(self.answer.value, self.params)
+        self.feedback.content = _safe(("✅ " if fb.correct else "❌ ") + fb.message)
+        if fb.correct:
+            self.page.progress.mark(self.page.lesson_cls.id, self.exercise.key)
+            self.folder.label = self._label()
+            self.page.show_progress()
+        return fb
+
+    def reveal(self, which) -> None:
+        which.visible = True
+
+
+@register_page
+class LessonPage(Page):
+    """One lesson: navigation, progress, the text, the scene's controls and the exercises."""
+
+    key = "lesson"
+    title = "Lesson"
+
+    def __init__(self, client, app=None, id: str | None = None, seed: int | None = None, **params):
+        self.lesson_cls: type[Lesson] = catalog.get(id or catalog.lessons()[0].id)
+        self.title = f"Lesson {self.lesson_cls.number}: {self.lesson_cls.title}"
+        super().__init__(client, app, id=self.lesson_cls.id, **params)
+        self.rng = np.random.default_rng(seed)
+        self.progress = progress.for_tab(client, app.server if app is not None else None)
+        self.previous, self.next = catalog.neighbours(self.lesson_cls.id)
+        self.lesson: Lesson | None = None
+        with self.panel:
+            self.contents_button = self.on(self.gui.add_button("Contents"), lambda _: self.go("lessons"))
+            if self.previous is not None:
+                label = f"◀ {self.previous.number}. {self.previous.title}"
+                self.previous_button = self.on(self.gui.add_button(label), lambda _: self.go_lesson(self.previous))
+            if self.next is not None:
+                label = f"{self.next.number}. {self.next.title} ▶"
+                self.next_button = self.on(self.gui.add_button(label), lambda _: self.go_lesson(self.next))
+            self.progress_md = self.gui.add_markdown("")
+            tabs = self.gui.add_tab_group()
+            with tabs.add_tab("Text"):
+                self.text = self.gui.add_markdown(_safe(self.lesson_cls.text))
+            with tabs.add_tab("Scene"):
+                self.lesson = self.lesson_cls(
+                    self.scene, self.gui, root=self.name("scene"), guard=self.guard, animate=True
+                )
+            with tabs.add_tab("Exercises"):
+                self.exercises = [ExerciseView(self, i, e) for i, e in enumerate(self.lesson_cls.exercises)]
+        self.show_progress()
+
+    def show_progress(self) -> None:
+        n = len(catalog.lessons())
+        i = [c.id for c in catalog.lessons()].index(self.lesson_cls.id) + 1
+        self.progress_md.content = html.escape(f"Lesson {i} of {n} · {self.progress.summary(self.lesson_cls.id)}")
+
+    def go(self, key: str, **params) -> None:
+        if self.app is None:
+            raise RuntimeError("no app to open pages with")
+        self.app.open(self.client, key, **params)
+
+    def go_lesson(self, cls: type[Lesson]) -> None:
+        self.go("lesson", id=cls.id)
+
+    def close(self) -> None:
+        if self.lesson is not None:
+            self.lesson.close()
+        super().close()
