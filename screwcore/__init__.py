@@ -148,3 +148,7 @@ __all__ += [
     "stewart_legs",
     "stewart_platform",
 ]
+
+from .grasp import CONTACT_MODELS, Closure, contact_wrenches, force_closure, form_closure, grasp_map  # noqa: E402
+
+__all__ += ["CONTACT_MODELS", "Closure", "contact_wrenches", "force_closure", "form_closure", "grasp_map"]
