@@ -95,8 +95,7 @@ class Page:
 
     def on(self, handle, fn):
         """Register fn as the guarded, locked on_update / on_click callback of a GUI handle."""
-        register = handle.on_click if hasattr(handle, "on_click") and not hasattr(handle, "on_update") else None
-        register = register or handle.on_update
+        register = handle.on_click if isinstance(handle, viser.GuiButtonHandle) else handle.on_update
         register(self.guard(fn))
         return handle
 

@@ -1,0 +1,116 @@
+"""ScrewAxisView: screw axes with their pitch and magnitude."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from screwcore import ScrewAxis, geometry
+
+from . import style
+
+
+class ScrewAxesView:
+    """`count` screw axes: each the line through `point` along `direction` (length `length`), an arrow
+    along its direction, and a label with pitch and magnitude,
+    coloured by pitch class. The line and arrow are centred on the axis point nearest the anchor (default:
+    the axis point nearest the origin). A pure translation (pitch ∞) is drawn as a free arrow at its anchor.
+
+    Units for the label: twists ("rad/s", "m/s", "m/rad"), wrenches ("N", "N·m", "m").
+    """
+
+    def __init__(
+        self,
+        scene,
+        prefix: str,
+        count: int = 1,
+        *,
+        length: float = 4.0,
+        arrow_length: float = 0.5,
+        thickness: float = 0.012,
+        names: list[str] | None = None,
+        units: tuple[str, str, str] = ("rad/s", "m/s", "m/rad"),
+        magnitude_names: tuple[str, str] = ("|ω|", "|v|"),
+        labels: bool = True,
+        visible: bool = True,
+    ):
+        self.scene = scene
+        self.prefix = prefix
+        self.count = count
+        self.length = length
+        self.arrow_length = arrow_length
+        self.units = units
+        self.magnitude_names = magnitude_names
+        self.names = list(names) if names is not None else ([""] * count)
+        self.root = scene.add_frame(prefix, show_axes=False, visible=visible)
+        zeros = np.zeros((count, 2, 3))
+        self.lines = scene.add_line_segments(f"{prefix}/lines", zeros, np.array(style.ROTATION), thickness=thickness)
+        tip = zeros.copy()
+        tip[:, 1, 2] = arrow_length
+        self.arrows = scene.add_arrows(
+            f"{prefix}/arrows",
+            tip,
+            np.array(style.ROTATION),
+            shaft_radius=thickness * 1.2,
+            head_radius=thickness * 4,
+            head_length=min(0.12, arrow_length * 0.4),
+        )
+        self.labels = [
+            scene.add_label(f"{prefix}/label{i}", "", font_screen_scale=0.8, visible=labels) for i in range(count)
+        ]
+        self.axes: ScrewAxis | None = None
+
+    @property
+    def visible(self) -> bool:
+        return self.root.visible
+
+    @visible.setter
+    def visible(self, value: bool) -> None:
+        self.root.visible = bool(value)
+
+    def label_text(self, i: int, h: float, magnitude: float) -> str:
+        kind = 1 if math.isinf(h) else 0
+        parts = [self.names[i]] if self.names[i] else []
+        parts.append(f"h = {style.pitch_text(h, self.units[2])}")
+        parts.append(f"{self.magnitude_names[kind]} = {style.num(magnitude)} {self.units[kind]}")
+        return "  ".join(parts)
+
+    def update(self, axes: ScrewAxis, anchors=None) -> None:
+        """Draw screw_axis(...) results (batched over `count`, or one axis when count = 1).
+        anchors (count, 3): centre each line on its axis point nearest the anchor; a pure translation starts there."""
+        point = np.asarray(axes.point, dtype=float).reshape(self.count, 3)
+        direction = np.asarray(axes.direction, dtype=float).reshape(self.count, 3)
+        pitch = np.asarray(axes.pitch, dtype=float).reshape(self.count)
+        magnitude = np.asarray(axes.magnitude, dtype=float).reshape(self.count)
+        translation = np.isinf(pitch)
+        if anchors is None:
+            anchor = centre = point
+        else:
+            anchor = np.asarray(anchors, dtype=float).reshape(self.count, 3)
+            centre = geometry.nearest_axis_point(point, direction, anchor)
+        half = direction * (self.length / 2)
+        lines = np.stack([centre - half, centre + half], axis=1)
+        lines[translation] = anchor[translation, None, :]  # no line for a pure translation
+        start = np.where(translation[:, None], anchor, centre)
+        arrows = np.stack([start, start + direction * self.arrow_length], axis=1)
+        colors = np.array([style.pitch_color(h) for h in pitch], dtype=np.uint8)
+        label_at = np.where(translation[:, None], arrows[:, 1], centre + half)
+        self.lines.points = lines
+        self.lines.colors = np.repeat(colors[:, None, :], 2, axis=1)
+        self.arrows.points = arrows
+        self.arrows.colors = colors
+        for i, label in enumerate(self.labels):
+            label.position = label_at[i]
+            label.text = self.label_text(i, float(pitch[i]), float(magnitude[i]))
+        self.axes = axes
+
+
+class ScrewAxisView(ScrewAxesView):
+    """One screw axis (see ScrewAxesView)."""
+
+    def __init__(self, scene, prefix: str, *, name: str = "", **kwargs):
+        super().__init__(scene, prefix, 1, names=[name], **kwargs)
+
+    def update(self, axis: ScrewAxis, anchor=None) -> None:
+        super().update(axis, None if anchor is None else np.reshape(anchor, (1, 3)))

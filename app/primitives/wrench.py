@@ -1,0 +1,94 @@
+"""WrenchView: a force on its line of action, a couple as a curved arrow, and the wrench's axis."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from screwcore import geometry
+
+from . import style
+from .screw_axis import ScrewAxisView
+
+_TINY = 1e-12
+
+
+class WrenchView:
+    """The force f as an arrow at its point of application on its line of action (a thin line through the
+    point along f), the free couple c as a curved arrow about c at the same point, and the screw axis of
+    the resulting wrench F = (m, f) (geometry.wrench_axis) with its pitch."""
+
+    def __init__(self, scene, prefix: str, *, scale: float = 0.5, line_length: float = 6.0, visible: bool = True):
+        self.scene = scene
+        self.scale = scale
+        self.line_length = line_length
+        self.root = scene.add_frame(prefix, show_axes=False, visible=visible)
+        self.force = scene.add_arrows(
+            f"{prefix}/force",
+            np.array([[[0, 0, 0], [0, 0, 1.0]]]),
+            np.array(style.FORCE),
+            shaft_radius=0.02,
+            head_radius=0.06,
+            head_length=0.15,
+        )
+        self.line = scene.add_line_segments(
+            f"{prefix}/line_of_action", np.zeros((1, 2, 3)), np.array(style.FORCE), thickness=0.006
+        )
+        self.force_label = scene.add_label(f"{prefix}/force_label", "f", font_screen_scale=0.8)
+        # The couple glyph: a 300° arc about local z ending in an arrowhead, posed with z along c.
+        self.couple = scene.add_frame(f"{prefix}/couple", show_axes=False)
+        r = 0.3
+        arc = style.arc(r, 0.0, math.radians(300))
+        self.couple_arc = scene.add_line_segments(
+            f"{prefix}/couple/arc", style.polyline(arc), np.array(style.COUPLE), thickness=0.02
+        )
+        end = arc[-1]
+        tangent = np.array([-math.sin(math.radians(300)), math.cos(math.radians(300)), 0.0])
+        self.couple_head = scene.add_arrows(
+            f"{prefix}/couple/head",
+            np.array([[end - 0.01 * tangent, end + 0.12 * tangent]]),
+            np.array(style.COUPLE),
+            shaft_radius=0.02,
+            head_radius=0.06,
+            head_length=0.12,
+        )
+        self.couple_label = scene.add_label(f"{prefix}/couple/label", "c", position=(r, 0, 0), font_screen_scale=0.8)
+        self.axis = ScrewAxisView(
+            scene, f"{prefix}/axis", units=("N", "N·m", "m"), magnitude_names=("|f|", "|m|"), name="wrench axis"
+        )
+
+    @property
+    def visible(self) -> bool:
+        return self.root.visible
+
+    @visible.setter
+    def visible(self, value: bool) -> None:
+        self.root.visible = bool(value)
+
+    def compute(self, F, point, force, couple):
+        f = np.asarray(force, dtype=float)
+        c = np.asarray(couple, dtype=float)
+        axis = geometry.wrench_axis(F)
+        has_force = float(np.linalg.norm(f)) > _TINY
+        has_couple = float(np.linalg.norm(c)) > _TINY
+        couple_pose = geometry.axis_frame(point, c) if has_couple else None
+        return axis, f, c, has_force, has_couple, couple_pose
+
+    def update(self, F, point, force, couple=(0.0, 0.0, 0.0)) -> None:
+        axis, f, c, has_force, has_couple, pose = self.compute(F, point, force, couple)
+        p = np.asarray(point, dtype=float)
+        self.force.visible = self.line.visible = self.force_label.visible = has_force
+        if has_force:
+            u = f / np.linalg.norm(f)  # unit direction, to place the line
+            tip = p + f * self.scale
+            self.force.points = np.stack([p, tip])[None]
+            self.line.points = np.stack([p - u * self.line_length / 2, p + u * self.line_length / 2])[None]
+            self.force_label.position = tip
+            self.force_label.text = f"f = {style.vec(f)} N"
+        self.couple.visible = has_couple
+        if has_couple:
+            self.couple.position = pose[:3, 3]
+            self.couple.wxyz = style.wxyz(pose[:3, :3])
+            self.couple_label.text = f"c = {style.vec(c)} N·m"
+        self.axis.update(axis)

@@ -1,0 +1,119 @@
+"""Geometry for showing screws: frames on axes, grids around them, paths they generate, ellipsoid poses.
+
+Everything the app places in the scene that needs a formula comes from here (or the rest of screwcore).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ._checks import as_array
+from .screws import ScrewAxis, screw_axis
+from .se3 import _compose, _exp_rp
+
+
+def _unit(d: np.ndarray, name: str) -> np.ndarray:
+    n = np.linalg.norm(d, axis=-1, keepdims=True)
+    if np.any(n == 0):
+        raise ValueError(f"{name} must be a non-zero vector")
+    return d / n
+
+
+def axis_frame(point, direction) -> np.ndarray:
+    """T (..., 4, 4) with origin `point` and z along `direction`; x is the projection of the world x axis
+    (of the world y axis when the direction is within ~26° of x), y = z × x. Identity for z through 0."""
+    p = as_array(point, "point", (3,))
+    z = _unit(as_array(direction, "direction", (3,)), "direction")
+    a = np.where((np.abs(z[..., :1]) < 0.9), np.array([1.0, 0.0, 0.0]), np.array([0.0, 1.0, 0.0]))
+    x = _unit(a - np.sum(a * z, axis=-1, keepdims=True) * z, "direction")
+    y = np.cross(z, x)
+    R = np.stack([x, y, z], axis=-1)
+    return _compose(R, p * np.ones_like(z))
+
+
+def segment_frame(a, b) -> tuple[np.ndarray, np.ndarray]:
+    """(T, length) for segments from a to b: T has its origin at the midpoint and z along b − a
+    (z of the world when a = b); length = |b − a|. Poses a unit cylinder of height 1 along local z."""
+    a = as_array(a, "a", (3,))
+    b = as_array(b, "b", (3,))
+    d = b - a
+    length = np.linalg.norm(d, axis=-1)
+    safe = np.where((length > 0)[..., None], d, np.array([0.0, 0.0, 1.0]))
+    return axis_frame((a + b) / 2, safe), length
+
+
+def nearest_axis_point(point, direction, near) -> np.ndarray:
+    """The point of the line through `point` along `direction` that is nearest to `near`."""
+    p = as_array(point, "point", (3,))
+    d = _unit(as_array(direction, "direction", (3,)), "direction")
+    r = as_array(near, "near", (3,))
+    return p + np.sum((r - p) * d, axis=-1, keepdims=True) * d
+
+
+def axis_grid(point, direction, extent: float, n: int, n_axial: int | None = None) -> np.ndarray:
+    """Points (n·n·n_axial, 3) of a grid of side 2·extent centred on `point`, aligned with
+    axis_frame(point, direction): n points across the axis in each of x and y, n_axial (default n) along it.
+    It is symmetric under quarter turns about the axis; an even n keeps every point off the axis."""
+    n_axial = n if n_axial is None else n_axial
+    for name, k in (("n", n), ("n_axial", n_axial)):
+        if not (isinstance(k, int | np.integer) and k >= 1):
+            raise ValueError(f"{name} must be a positive integer, got {k!r}")
+    if not (isinstance(extent, int | float | np.floating) and math.isfinite(extent) and extent > 0):
+        raise ValueError(f"extent must be a positive finite number, got {extent!r}")
+    T = axis_frame(point, direction)
+    s = np.linspace(-extent, extent, n) if n > 1 else np.zeros(1)
+    a = np.linspace(-extent, extent, n_axial) if n_axial > 1 else np.zeros(1)
+    local = np.stack(np.meshgrid(s, s, a, indexing="ij"), axis=-1).reshape(-1, 3)
+    return local @ T[:3, :3].T + T[:3, 3]
+
+
+def screw_path(S, point, thetas) -> np.ndarray:
+    """Positions (m, 3) of the body point `point` (at θ = 0) moved by exp([S]θ) for each θ in `thetas`:
+    a helix about the axis of S (a circle for pitch 0, a line for pitch ∞)."""
+    S = as_array(S, "S", (6,))
+    p = as_array(point, "point", (3,))
+    th = as_array(thetas, "thetas").reshape(-1)
+    R, t = _exp_rp(S[None, :] * th[:, None])
+    return np.einsum("mij,j->mi", R, p) + t
+
+
+def wrench_axis(F) -> ScrewAxis:
+    """The screw of a wrench F = (m, f): the line of action through q = f × m / |f|² along f/|f|,
+    pitch h = f·m / |f|², magnitude |f|; a pure couple (f = 0): direction m/|m|, pitch inf, magnitude |m|."""
+    F = as_array(F, "F", (6,))
+    try:
+        return screw_axis(np.concatenate([F[..., 3:], F[..., :3]], axis=-1))
+    except ValueError:
+        raise ValueError("F is the zero wrench: it has no axis or pitch") from None
+
+
+def twist_from_rates(J, rates) -> np.ndarray:
+    """V = J θ̇ (..., 6): the twist produced by joint rates θ̇ (..., n) through a Jacobian J (..., 6, n)."""
+    J = as_array(J, "J", (6, None))
+    r = as_array(rates, "rates", (J.shape[-1],))
+    return np.einsum("...ij,...j->...i", J, r)
+
+
+def ellipsoid_pose(axes) -> tuple[np.ndarray, np.ndarray]:
+    """(R, radii) of the ellipsoid whose semi-axis vectors are the columns of `axes` (..., 3, 3)
+    (mutually orthogonal, as Manipulability.linear_axes): R a rotation (det +1) whose columns are the unit
+    semi-axis directions, radii their lengths (a zero-length axis gets a direction completing R)."""
+    A = as_array(axes, "axes", (3, 3))
+    radii = np.linalg.norm(A, axis=-2)
+    U, _, Vt = np.linalg.svd(A)
+    # The orthogonal factor nearest A·diag(1/radii): U Vᵀ, with a column sign flip to make det +1.
+    R = U @ Vt
+    flip = np.linalg.det(R) < 0
+    small = np.argmin(radii, axis=-1)
+    sign = np.ones(radii.shape)
+    np.put_along_axis(sign, small[..., None], np.where(flip, -1.0, 1.0)[..., None], axis=-1)
+    return R * sign[..., None, :], radii
+
+
+def to_frame(T, points) -> np.ndarray:
+    """Coordinates in the frame T (4, 4) of points (..., 3) given in space coordinates: R⁻¹(p − t)."""
+    T = as_array(T, "T", (4, 4))
+    p = as_array(points, "points", (3,))
+    return np.einsum("ji,...j->...i", T[:3, :3], p - T[:3, 3])
