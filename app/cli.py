@@ -70,6 +70,11 @@ def _wrench(sub) -> None:
 def _robot(sub) -> None:
     p = sub.add_parser("robot", help="the robot view: joint sliders, joint screws, Jacobian, manipulability")
     p.add_argument("robot", nargs="?", default="ur5", help="a shipped robot name (e.g. ur5, planar_3r) or a file path")
+    p.add_argument(
+        "--check", action="store_true", help="print the screw lint findings (exit 1 on errors, 2 on load errors)"
+    )
+    p.add_argument("--base-link", help="URDF: the chain's base link (default: the root)")
+    p.add_argument("--tip-link", help="URDF: the chain's tip link (default: the end of the longest chain)")
     _net(p, False)
     p.set_defaults(run=_run_robot)
 
@@ -77,8 +82,12 @@ def _robot(sub) -> None:
 def _run_robot(args) -> int:
     import screwcore as sc
 
+    if args.check:
+        from .robot_check import check_robot
+
+        return check_robot(args.robot, args.base_link, args.tip_link)
     try:
-        robot = sc.load_robot(args.robot)
+        robot = sc.load_robot(args.robot, base_link=args.base_link, tip_link=args.tip_link)
     except (ValueError, OSError) as exc:
         msg = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
         print(f"screwlab: cannot load robot {args.robot!r}: {msg}", file=sys.stderr)

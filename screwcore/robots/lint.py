@@ -240,6 +240,23 @@ def explain_group(robot, J: np.ndarray, group: list[int], tol: float = 1e-6) -> 
     return f"{who} have linearly dependent screws ({combo} = 0, Ŝ = S/|S|)"
 
 
+def _explanations(robot, J, groups) -> list[str]:
+    """explain_group for each group, with dependent pairs (collinear axes) merged into one sentence per axis."""
+    pairs = [g for g in groups if len(g) == 2]
+    merged: list[set] = []
+    for g in pairs:
+        hit = [m for m in merged if m & set(g)]
+        for m in hit:
+            merged.remove(m)
+        merged.append(set(g).union(*hit))
+    out = []
+    for m in merged:
+        idx = sorted(m)
+        text = explain_group(robot, J, idx[:2])
+        out.append(text.replace(_label(robot, idx[:2]), _label(robot, idx)) if len(idx) > 2 else text)
+    return out + [explain_group(robot, J, g) for g in groups if len(g) != 2]
+
+
 def singularity_report(robot, theta, tol: float = RANK_TOL) -> SingularityReport:
     """Which joint screws are dependent at θ and why: rank of J_s(θ), minimal dependent groups, a sentence."""
     theta = np.asarray(theta, dtype=np.float64).reshape(robot.dof)
@@ -256,6 +273,6 @@ def singularity_report(robot, theta, tol: float = RANK_TOL) -> SingularityReport
         return SingularityReport(False, rank, full, sigma_min, [], [], msg)
     groups = dependent_groups(J, tol)
     dependent = sorted({i for g in groups for i in g})
-    reasons = "; ".join(explain_group(robot, J, g) for g in groups) or "dependent screws"
+    reasons = "; ".join(_explanations(robot, J, groups)) or "dependent screws"
     msg = f"singular (rank {rank} of {full}, σ_min = {sigma_min:.3g}): {reasons}"
     return SingularityReport(True, rank, full, sigma_min, groups, dependent, msg)
