@@ -152,3 +152,26 @@ __all__ += [
 from .grasp import CONTACT_MODELS, Closure, contact_wrenches, force_closure, form_closure, grasp_map  # noqa: E402
 
 __all__ += ["CONTACT_MODELS", "Closure", "contact_wrenches", "force_closure", "form_closure", "grasp_map"]
+
+from .dynamics import (  # noqa: E402
+    Chain,
+    Trajectory,
+    body_wrench,
+    coadjoint_bracket,
+    coriolis_forces,
+    end_effector_forces,
+    forward_dynamics,
+    gravity_forces,
+    inverse_dynamics,
+    kinetic_energy,
+    mass_matrix,
+    momentum,
+    planar_3r_chain,
+    potential_energy,
+    simulate,
+    spatial_inertia,
+    ur5_chain,
+)
+from .dynamics import __all__ as _dynamics_all  # noqa: E402
+
+__all__ += _dynamics_all

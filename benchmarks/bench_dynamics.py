@@ -1,0 +1,79 @@
+"""Dynamics speed on the UR5 with Modern Robotics' inertial parameters: µs per configuration.
+
+For each N, the batched call gets all N configurations at once; the loop calls the function once per
+configuration (timed over the first min(N, 200) of them, since its cost per configuration does not
+depend on N). Each figure is the best of several repeats. Run: python3 -m benchmarks dynamics
+(or python3 benchmarks/bench_dynamics.py).
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+if __name__ == "__main__":  # run as a script: make the repository root importable
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+import screwcore as sc  # noqa: E402
+
+SIZES = (1, 100, 10_000)
+LOOP_MAX = 200
+TARGETS = {("inverse_dynamics", 10_000): 1.5}  # (operation, N) -> target in µs per configuration (batched)
+
+
+def best_seconds(fn, budget: float = 0.3, repeats: int = 5) -> float:
+    """Best wall time of one call of fn, over `repeats` rounds of about `budget` seconds in all."""
+    fn()
+    start = time.perf_counter()
+    fn()
+    once = max(time.perf_counter() - start, 1e-7)
+    calls = max(1, int(budget / repeats / once))
+    best = float("inf")
+    for _ in range(repeats):
+        start = time.perf_counter()
+        for _ in range(calls):
+            fn()
+        best = min(best, (time.perf_counter() - start) / calls)
+    return best
+
+
+def _cases(chain, rng, N):
+    theta = rng.uniform(-np.pi, np.pi, (N, 6))
+    dtheta, ddtheta, tau = rng.normal(size=(3, N, 6))
+    return [
+        ("inverse_dynamics", lambda i: sc.inverse_dynamics(chain, theta[i], dtheta[i], ddtheta[i])),
+        ("mass_matrix", lambda i: sc.mass_matrix(chain, theta[i])),
+        ("forward_dynamics", lambda i: sc.forward_dynamics(chain, theta[i], dtheta[i], tau[i])),
+    ]
+
+
+def table():
+    chain = sc.ur5_chain()
+    rng = np.random.default_rng(0)
+    by_op: dict[str, list] = {}
+    for N in SIZES:
+        for op, fn in _cases(chain, rng, N):
+            batched = best_seconds(lambda fn=fn: fn(slice(None))) / N * 1e6
+            few = range(min(N, LOOP_MAX))
+
+            def loop(fn=fn, few=few):
+                for i in few:
+                    fn(i)
+
+            looped = best_seconds(loop, repeats=3) / len(few) * 1e6
+            target = TARGETS.get((op, N))
+            verdict = "" if target is None else f"≤ {target:g}: {'met' if batched <= target else 'NOT met'}"
+            by_op.setdefault(op, []).append([op, N, batched, looped, looped / batched, verdict])
+    rows = [row for op_rows in by_op.values() for row in op_rows]
+    title = "screwcore dynamics, UR5 (Modern Robotics' inertial parameters): µs per configuration"
+    header = ["operation", "N", "batched µs", "loop µs", "speed-up", "target (batched µs)"]
+    return title, header, rows
+
+
+if __name__ == "__main__":
+    from benchmarks.__main__ import format_table
+
+    print(format_table(*table()))

@@ -1,0 +1,217 @@
+"""Component-wise Newton–Euler kernels.
+
+Every quantity is a list of components. A component is a float64 array of shape (N,) (one entry per
+configuration of the batch) or a Python float: the same code runs on a whole batch at once or, for
+small batches, on plain floats one configuration at a time. The zeros of the model (in a joint
+screw, an inertia, a transform, a zero gravity or velocity) are the constant ZERO, which makes
+products with it vanish and sums skip it at no cost: that is where the speed comes from.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+
+class _Zero(float):
+    """An exact, known zero: ZERO·x = ZERO, ZERO + x = x, at no arithmetic cost."""
+
+    __array_ufunc__ = None  # numpy arrays defer to the methods below
+
+    def __new__(cls):
+        return super().__new__(cls, 0.0)
+
+    def __mul__(self, other):
+        return self
+
+    __rmul__ = __truediv__ = __mul__
+
+    def __add__(self, other):
+        return other
+
+    __radd__ = __rsub__ = __add__
+
+    def __sub__(self, other):
+        return -other
+
+    def __neg__(self):
+        return self
+
+    def __repr__(self):
+        return "ZERO"
+
+
+ZERO = _Zero()
+ZEROS6 = [ZERO] * 6
+
+
+def known_zeros(x):
+    """The nested list x with every exact 0.0 replaced by ZERO."""
+    if isinstance(x, list):
+        return [known_zeros(v) for v in x]
+    return ZERO if x == 0.0 else x
+
+
+def dot(a, b):
+    """Σ a_k b_k (each product is ZERO or a fresh array or float, so accumulating in place is safe)."""
+    out = ZERO
+    for x, y in zip(a, b):
+        t = x * y
+        if t is not ZERO:
+            out += t
+    return out
+
+
+def cross(a, b):
+    return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+
+
+def vadd(a, b):
+    return [x + y for x, y in zip(a, b)]
+
+
+def rot(R, x):
+    """R x for R given row-major as 9 components."""
+    return [dot(R[0:3], x), dot(R[3:6], x), dot(R[6:9], x)]
+
+
+def rot_t(R, x):
+    """Rᵀ x."""
+    return [dot(R[0::3], x), dot(R[1::3], x), dot(R[2::3], x)]
+
+
+def adjoint(T, V):
+    """Ad_T V = (R ω, p × R ω + R v) for T = (R, p)."""
+    R, p = T
+    w = rot(R, V[:3])
+    return w + vadd(cross(p, w), rot(R, V[3:]))
+
+
+def adjoint_t(T, F):
+    """Ad_Tᵀ F = (Rᵀ(m - p × f), Rᵀ f) for T = (R, p), F = (m, f)."""
+    R, p = T
+    m = [x - y for x, y in zip(F[:3], cross(p, F[3:]))]
+    return rot_t(R, m) + rot_t(R, F[3:])
+
+
+def lie_bracket(X, Y):
+    """[X, Y] = ad_X Y = (ω_X × ω_Y, v_X × ω_Y + ω_X × v_Y)."""
+    return cross(X[:3], Y[:3]) + vadd(cross(X[3:], Y[:3]), cross(X[:3], Y[3:]))
+
+
+def coadjoint_bracket(V, P):
+    """{V, P} = (ω × J + v × l, ω × l) = -ad_Vᵀ P."""
+    return vadd(cross(V[:3], P[:3]), cross(V[3:], P[3:])) + cross(V[:3], P[3:])
+
+
+def matvec(G, x):
+    return [dot(row, x) for row in G]
+
+
+def scale(c, x):
+    return [c * v for v in x]
+
+
+class Model:
+    """The constants of a chain as Python floats, with ZERO where the model has exact zeros.
+
+    Link frame {i} is link i's centre-of-mass frame; T_{i,i-1}(θ_i) = exp(-[A_i]θ_i) M_{i,i-1}
+    is written as C_i0 + C_i1 θ_i + C_i2 sin(w_i θ_i) + C_i3 cos(w_i θ_i) (w_i = |ω_i|), entry by
+    entry, so that evaluating it costs a few products and no matrix exponential.
+    """
+
+    def __init__(self, A: np.ndarray, w: np.ndarray, coef: np.ndarray, G: np.ndarray, tip: np.ndarray):
+        self.n = A.shape[0]
+        self.A = known_zeros(A.tolist())
+        self.w = w.tolist()
+        self.coef = known_zeros(coef.tolist())  # (n, 12, 4): R00..R22, p0..p2 by basis (1, θ, sin, cos)
+        self.G = known_zeros(G.tolist())
+        self.tip = (known_zeros(tip[:3, :3].reshape(9).tolist()), known_zeros(tip[:3, 3].tolist()))  # T_{n+1,n}
+
+    def transforms(self, theta, sin, cos):
+        """[T_{i,i-1}(θ_i)] as (R, p) component lists."""
+        out = []
+        for i in range(self.n):
+            w = self.w[i]
+            if w == 0.0:
+                basis = (1.0, theta[i], ZERO, ZERO)
+            else:
+                x = theta[i] if w == 1.0 else w * theta[i]
+                basis = (1.0, theta[i], sin(x), cos(x))
+            e = [dot(c, basis) for c in self.coef[i]]
+            out.append((e[:9], e[9:]))
+        return out
+
+
+def functions(scalar: bool):
+    """(sin, cos, sqrt) for Python floats or arrays."""
+    return (math.sin, math.cos, math.sqrt) if scalar else (np.sin, np.cos, np.sqrt)
+
+
+def rnea(k: Model, T, dtheta, ddtheta, gravity, f_tip):
+    """τ by recursive Newton–Euler in the link frames (Modern Robotics §8.3.2):
+
+    V_i = Ad_{T_{i,i-1}} V_{i-1} + A_i θ̇_i,   V̇_i = Ad_{T_{i,i-1}} V̇_{i-1} + [V_i, A_i] θ̇_i + A_i θ̈_i,
+    F_i = Ad_{T_{i+1,i}}ᵀ F_{i+1} + G_i V̇_i + {V_i, G_i V_i},   τ_i = A_iᵀ F_i,
+    with V_0 = 0, V̇_0 = (0, -g), F_{n+1} = f_tip. Pass ZERO components for a zero θ̇, θ̈, g or f_tip.
+    """
+    n = k.n
+    V, dV = [], []
+    Vp, dVp = ZEROS6, [ZERO, ZERO, ZERO] + [-x for x in gravity]
+    for i in range(n):
+        a = scale(dtheta[i], k.A[i])
+        X = adjoint(T[i], Vp)
+        Vp = vadd(X, a)
+        # [V_i, A_i θ̇_i] = [Ad V_{i-1}, A_i θ̇_i]
+        dVp = vadd(vadd(adjoint(T[i], dVp), lie_bracket(X, a)), scale(ddtheta[i], k.A[i]))
+        V.append(Vp)
+        dV.append(dVp)
+    tau = [ZERO] * n
+    F = f_tip
+    for i in range(n - 1, -1, -1):
+        F = adjoint_t(k.tip if i == n - 1 else T[i + 1], F)
+        G = k.G[i]
+        F = vadd(vadd(F, matvec(G, dV[i])), coadjoint_bracket(V[i], matvec(G, V[i])))
+        tau[i] = dot(k.A[i], F)
+    return tau
+
+
+def mass_matrix(k: Model, T):
+    """M(θ) column by column: column j is τ for θ̈ = e_j, θ̇ = 0, g = 0. Only rows i ≥ j are
+    computed (V̇_i = 0 for i < j, V̇_j = A_j); the rest follows from symmetry."""
+    n = k.n
+    M = [[ZERO] * n for _ in range(n)]
+    for j in range(n):
+        dV = {j: k.A[j]}
+        for i in range(j + 1, n):
+            dV[i] = adjoint(T[i], dV[i - 1])
+        F = ZEROS6
+        for i in range(n - 1, j - 1, -1):
+            if i < n - 1:
+                F = adjoint_t(T[i + 1], F)
+            F = vadd(F, matvec(k.G[i], dV[i]))
+            M[i][j] = M[j][i] = dot(k.A[i], F)
+    return M
+
+
+def cholesky_solve(M, b, sqrt):
+    """x with M x = b for a symmetric positive-definite M, by Cholesky M = L Lᵀ."""
+    n = len(b)
+    L = [[ZERO] * n for _ in range(n)]
+    inv = [ZERO] * n
+    for j in range(n):
+        d = M[j][j] - dot(L[j][:j], L[j][:j])
+        if d is ZERO or np.any(np.asarray(d) <= 0.0):
+            raise ValueError("the mass matrix is not positive definite at theta (a link inertia is singular)")
+        L[j][j] = sqrt(d)
+        inv[j] = 1.0 / L[j][j]
+        for i in range(j + 1, n):
+            L[i][j] = (M[i][j] - dot(L[i][:j], L[j][:j])) * inv[j]
+    y = [ZERO] * n
+    for i in range(n):
+        y[i] = (b[i] - dot(L[i][:i], y[:i])) * inv[i]
+    x = [ZERO] * n
+    for i in range(n - 1, -1, -1):
+        x[i] = (y[i] - dot([L[q][i] for q in range(i + 1, n)], x[i + 1 :])) * inv[i]
+    return x

@@ -1,0 +1,69 @@
+"""Two chains with inertia: Modern Robotics' UR5 and a planar 3R arm of uniform rods."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .chain import Chain
+
+
+def _frame(R, p) -> np.ndarray:
+    T = np.eye(4)
+    T[:3, :3] = R
+    T[:3, 3] = p
+    return T
+
+
+def ur5_chain() -> Chain:
+    """The UR5 with Modern Robotics' inertial parameters.
+
+    Source: the UR5 model of the Modern Robotics code library and course (K. M. Lynch and F. C. Park,
+    "Modern Robotics: Mechanics, Planning, and Control", Cambridge University Press, 2017; the
+    UR5 parameters given with the Chapter 8 dynamics exercises and the capstone project), based on
+    Universal Robots' published UR5 kinematics and link masses. Link masses (kg): 3.7, 8.393,
+    2.275, 1.219, 1.219, 0.1879. Mlist (frame {i} relative to {i-1} at home), Glist =
+    diag(Ixx, Iyy, Izz, m, m, m) in each link's centre-of-mass frame, Slist in the space frame.
+    Note: this differs slightly from the rounded Example 4.5 kinematics in assets/robots/ur5.yaml.
+    """
+    I3 = np.eye(3)
+    Mlist = [
+        _frame(I3, (0, 0, 0.089159)),
+        _frame([[0, 0, 1], [0, 1, 0], [-1, 0, 0]], (0.28, 0.13585, 0)),
+        _frame(I3, (0, -0.1197, 0.395)),
+        _frame([[0, 0, 1], [0, 1, 0], [-1, 0, 0]], (0, 0, 0.14225)),
+        _frame(I3, (0, 0.093, 0)),
+        _frame(I3, (0, 0, 0.09465)),
+        _frame([[1, 0, 0], [0, 0, 1], [0, -1, 0]], (0, 0.0823, 0)),
+    ]
+    Glist = [
+        np.diag([0.010267495893, 0.010267495893, 0.00666, 3.7, 3.7, 3.7]),
+        np.diag([0.22689067591, 0.22689067591, 0.0151074, 8.393, 8.393, 8.393]),
+        np.diag([0.049443313556, 0.049443313556, 0.004095, 2.275, 2.275, 2.275]),
+        np.diag([0.111172755531, 0.111172755531, 0.21942, 1.219, 1.219, 1.219]),
+        np.diag([0.111172755531, 0.111172755531, 0.21942, 1.219, 1.219, 1.219]),
+        np.diag([0.0171364731454, 0.0171364731454, 0.033822, 0.1879, 0.1879, 0.1879]),
+    ]
+    Slist = [
+        [0, 0, 1, 0, 0, 0],
+        [0, 1, 0, -0.089159, 0, 0],
+        [0, 1, 0, -0.089159, 0, 0.425],
+        [0, 1, 0, -0.089159, 0, 0.81725],
+        [0, 0, -1, -0.10915, 0.81725, 0],
+        [0, 1, 0, 0.005491, 0, 0.81725],
+    ]
+    return Chain(Slist, Mlist, Glist)
+
+
+def planar_3r_chain(length: float = 1.0, mass: float = 1.0) -> Chain:
+    """A planar 3R arm in the x–y plane, joints about z at x = 0, L, 2L, three uniform thin rods of
+    length L and mass m along x (centre of mass at each rod's middle, I_c = diag(0, mL²/12, mL²/12)),
+    end-effector frame at x = 3L. Its kinematics are those of assets/robots/planar_3r.yaml for L = 1.
+    Gravity in the plane of motion: pass gravity=(0, -9.81, 0)."""
+    L, m = float(length), float(mass)
+    if not (L > 0 and m > 0 and np.isfinite(L) and np.isfinite(m)):
+        raise ValueError(f"length and mass must be positive and finite, got {length}, {mass}")
+    I3 = np.eye(3)
+    Mlist = [_frame(I3, (L / 2, 0, 0)), _frame(I3, (L, 0, 0)), _frame(I3, (L, 0, 0)), _frame(I3, (L / 2, 0, 0))]
+    G = np.diag([0.0, m * L * L / 12, m * L * L / 12, m, m, m])
+    Slist = [[0, 0, 1, 0, -i * L, 0] for i in range(3)]
+    return Chain(Slist, Mlist, [G, G, G])
