@@ -166,7 +166,7 @@ def sclerp(T0, T1, s) -> np.ndarray:
 
     The motion is a screw motion about one fixed axis (see sclerp_axis) at constant rate. T0, T1
     (..., 4, 4) and s (...) broadcast together; the result is (..., 4, 4).
-    Undefined when T0⁻¹T1 is a half turn (rotation by π), where the shorter way is not unique."""
+    When T0⁻¹T1 is a half turn (rotation by π) the two ways round are equally short and either may be taken."""
     Q0 = dualquat_from_se3(T0)
     Q1 = dualquat_from_se3(T1)
     s = as_array(s, "s")
