@@ -76,6 +76,8 @@ class Lesson:
     text: ClassVar[str] = ""
     exercises: ClassVar[tuple[Exercise, ...]] = ()
     duration: ClassVar[float] = 0.0
+    camera: ClassVar[tuple[tuple[float, ...], tuple[float, ...]]] = ((3.0, -4.0, 2.5), (0.0, 0.0, 0.0))
+    grid: ClassVar[bool] = True
 
     def __init__(self, scene, gui, root: str = "/lesson", guard: Callable | None = None, animate: bool = False):
         self.scene = scene
@@ -89,6 +91,9 @@ class Lesson:
         self._gui_handles: list[Any] = []
         self._thread: threading.Thread | None = None
         self.root_frame = scene.add_frame(self.root, show_axes=False)
+        if self.grid:
+            scene.add_grid(self.name("grid"), width=8.0, height=8.0, cell_size=0.5, section_size=1.0)
+            scene.add_frame(self.name("world"), axes_length=0.6, axes_radius=0.012)
         with self.lock:
             self.build()
             if self.duration > 0:
@@ -153,8 +158,8 @@ class Lesson:
     def set_time(self, t: float) -> None:
         """Move an animated lesson to t ∈ [0, 1] (as the time slider does)."""
         if self.duration > 0:
-            self.time_slider.value = min(max(float(t), 0.0), 1.0)
-            self.refresh()
+            self.time_slider.value = min(max(float(t), 0.0), 1.0)  # its callback runs refresh()
+            self.refresh()  # (again, in case the value did not change)
 
     def _play(self) -> None:
         dt = 1.0 / 30.0

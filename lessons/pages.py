@@ -133,6 +133,10 @@ class LessonPage(Page):
             with tabs.add_tab("Exercises"):
                 self.exercises = [ExerciseView(self, i, e) for i, e in enumerate(self.lesson_cls.exercises)]
         self.show_progress()
+        try:
+            client.camera.look_at, client.camera.position = self.lesson_cls.camera[1], self.lesson_cls.camera[0]
+        except Exception:  # a test stand-in for a tab may have no camera
+            pass
 
     def show_progress(self) -> None:
         n = len(catalog.lessons())

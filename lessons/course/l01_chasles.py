@@ -158,8 +158,8 @@ Two special cases: if $R_0 = R_1$ the move is a pure translation, the angle is $
 is infinite (the axis has gone off to infinity; lesson 3); if the move has no slide ($d = 0$),
 it is a pure rotation about the axis, pitch $0$.
 
-**In the scene:** the grey frame is $T_0$, the small frame $T_1$ (set it with the sliders), the
-orange box walks along the screw from one to the other (press *play* or drag *time*); the red line
+**In the scene:** the grey ghost is the body at $T_0$, the green ghost at $T_1$ (set it with the
+sliders), the orange box walks along the screw from one to the other (press *play* or drag *time*); the red line
 is the screw axis and the grey curve the helix traced by the box's origin.
 """
 
@@ -172,9 +172,10 @@ is the screw axis and the grey curve the helix traced by the box's origin.
         self.yaw = self.slider("T₁ turn about z (°)", -180.0, 180.0, 5.0, 90.0)
         self.tilt = self.slider("T₁ turn about x (°)", -180.0, 180.0, 5.0, 30.0)
         self.values = self.readout()
-        self.start = views.Pose(self.scene, self.name("T0"), axes_length=0.5)
-        self.goal = views.Pose(self.scene, self.name("T1"), axes_length=0.3)
-        self.body = views.Pose(self.scene, self.name("T"), axes_length=0.4, box=(0.4, 0.25, 0.15))
+        box = (0.4, 0.25, 0.15)
+        self.start = views.Pose(self.scene, self.name("T0"), 0.3, box=box, box_color=views.GREY, opacity=0.35)
+        self.goal = views.Pose(self.scene, self.name("T1"), 0.3, box=box, box_color=views.GREEN, opacity=0.35)
+        self.body = views.Pose(self.scene, self.name("T"), 0.4, box=box)
         self.axis = views.AxisLine(self.scene, self.name("axis"), half_length=4.0)
         self.path = views.Polyline(self.scene, self.name("path"))
         self.start.update(self.T0)
