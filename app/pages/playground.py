@@ -97,14 +97,14 @@ class TwistPlayground(Page):
         axis = sc.screw_axis(V)
         P = np.asarray(self.body_point.value, dtype=float)
         q = np.asarray(self.point.value, dtype=float)
-        self.field_view.compute(V, extent=self.extent.value, density=int(self.density.value))
+        field = self.field_view.compute(V, extent=self.extent.value, density=int(self.density.value))
         self.motion_view.compute_shape(V, q, P)
         # nothing above drew; now draw (a bad input raised before any handle changed)
         self.V = V
         with style.atomic(self.scene):
             self.axis_view.update(axis, anchor=q)
             self.twist_view.update(V, body_point=P)
-            self.field_view.update(V, extent=self.extent.value, density=int(self.density.value))
+            self.field_view.draw(field)
             self.motion_view.update(V, self.theta.value, q, P)
         self.show_readout()
 

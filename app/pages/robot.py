@@ -26,11 +26,12 @@ def slider_limits(robot: sc.Robot, i: int) -> tuple[float, float]:
 class RobotState:
     """One θ, θ̇: the chain (ChainState) and the end-effector twist V_s = J_s θ̇ (None when zero)."""
 
-    def __init__(self, chain: ChainState, rates: np.ndarray, V_s: np.ndarray | None):
+    def __init__(self, chain: ChainState, rates: np.ndarray, V_s: np.ndarray | None, field=None):
         self.chain = chain
         self.rates = rates
         self.V_s = V_s
         self.axis = sc.screw_axis(V_s) if V_s is not None else None
+        self.field = field  # VelocityFieldView.compute(...) when the field is shown
 
 
 @register_page
@@ -150,16 +151,17 @@ class RobotView(Page):
         """Everything from screwcore for the sliders' current values (draws nothing)."""
         from ..primitives.chain import chain_state
 
-        chain = chain_state(self.robot, self.theta)
+        chain = chain_state(self.robot, self.theta, body=self.chain.mode == "body")
         rates = self.rates
         V = geometry.twist_from_rates(chain.J_s, rates)
-        moving = bool(np.any(np.abs(V) > 1e-12))
-        state = RobotState(chain, rates, V if moving else None)
-        if state.V_s is not None:
-            self.field.compute(
-                state.V_s, near=chain.T[:3, 3], extent=self.field_extent.value, density=int(self.field_density.value)
+        if not np.any(np.abs(V) > 1e-12):
+            return RobotState(chain, rates, None)
+        field = None
+        if self.show_field.value:
+            field = self.field.compute(
+                V, near=chain.T[:3, 3], extent=self.field_extent.value, density=int(self.field_density.value)
             )
-        return state
+        return RobotState(chain, rates, V, field)
 
     def update(self) -> None:
         state = self.compute()
@@ -175,13 +177,8 @@ class RobotView(Page):
         self.field.visible = moving and self.show_field.value
         if moving:
             self.twist_axis.update(state.axis, anchor=state.chain.T[:3, 3])
-            if self.show_field.value:
-                self.field.update(
-                    state.V_s,
-                    near=state.chain.T[:3, 3],
-                    extent=self.field_extent.value,
-                    density=int(self.field_density.value),
-                )
+            if state.field is not None:
+                self.field.draw(state.field)
 
     def update_layers(self) -> None:
         self.chain.screws_visible = self.show_screws.value

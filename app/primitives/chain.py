@@ -24,9 +24,9 @@ class ChainState:
     frames: np.ndarray  # (n + 1, 4, 4) link frames, the last the end-effector
     T: np.ndarray  # fk_space
     J_s: np.ndarray  # (6, n)
-    J_b: np.ndarray  # (6, n)
+    J_b: np.ndarray | None  # (6, n), computed when body=True
     axes: sc.ScrewAxis  # screw_axis of the columns of J_s
-    body_axes: sc.ScrewAxis  # screw_axis of the columns of J_b (in end-effector coordinates)
+    body_axes: sc.ScrewAxis | None  # screw_axis of the columns of J_b (in end-effector coordinates)
     screws: sc.Manipulability  # of J_s: σ_min, condition (joint-screw dependence)
     tool: sc.Manipulability  # of jacobian_tool: the linear-velocity ellipsoid at the tool
     ellipsoid: tuple[np.ndarray, np.ndarray]  # geometry.ellipsoid_pose(tool.linear_axes)
@@ -45,11 +45,12 @@ class ChainState:
         return bool(sv[-1] <= SINGULAR_TOL * max(float(sv[0]), 1.0))
 
 
-def chain_state(robot: sc.Robot, theta) -> ChainState:
+def chain_state(robot: sc.Robot, theta, body: bool = True) -> ChainState:
+    """frames, fk_space, J_s, manipulability of J_s and of jacobian_tool; J_b and its axes when body=True."""
     theta = np.asarray(theta, dtype=float)
     frames = robot.frames(theta)
     T, J_s = robot.fk_jacobian(theta)
-    J_b = sc.jacobian_body(robot.body_screws, theta)
+    J_b = sc.jacobian_body(robot.body_screws, theta) if body else None
     tool = sc.manipulability(sc.jacobian_tool(robot.home, robot.screws, theta))
     return ChainState(
         theta=theta,
@@ -58,7 +59,7 @@ def chain_state(robot: sc.Robot, theta) -> ChainState:
         J_s=J_s,
         J_b=J_b,
         axes=sc.screw_axis(J_s.T),
-        body_axes=sc.screw_axis(J_b.T),
+        body_axes=sc.screw_axis(J_b.T) if body else None,
         screws=sc.manipulability(J_s),
         tool=tool,
         ellipsoid=geometry.ellipsoid_pose(tool.linear_axes),
@@ -149,6 +150,7 @@ class ChainView:
         )
         self.mode = "space"
         self.state: ChainState | None = None
+        self.put = style.Assigner()
         self.set_mode(screws)
 
     def set_mode(self, mode: str) -> None:
@@ -159,6 +161,8 @@ class ChainView:
         self.space_screws.visible = mode == "space"
         self.body_screws.visible = mode == "body"
         if self.state is not None:
+            if mode == "body" and self.state.J_b is None:
+                self.state = chain_state(self.robot, self.state.theta)
             self._draw_screws(self.state)
 
     @property
@@ -179,7 +183,7 @@ class ChainView:
         self.body_screws.visible = bool(value) and self.mode == "body"
 
     def update(self, theta) -> ChainState:
-        state = chain_state(self.robot, theta)
+        state = chain_state(self.robot, theta, body=self.mode == "body")
         self.draw(state)
         return state
 
@@ -187,21 +191,25 @@ class ChainView:
         points = np.concatenate([np.zeros((1, 3)), s.frames[:, :3, 3]], axis=0)
         T_links, lengths = geometry.segment_frame(points[:-1], points[1:])
         r = np.where(lengths > 1e-9, self.radius, 0.0)  # a zero-length link is not drawn
-        scales = np.stack([r, r, lengths], axis=-1)
+        T_joints = geometry.axis_frame(s.frames[:-1, :3, 3], s.axes.direction)
+        R_ell, radii = s.ellipsoid
+        # one quaternion conversion for every rotation drawn: links, joints, ellipsoid
+        q = style.wxyz(np.concatenate([T_links[:, :3, :3], T_joints[:, :3, :3], R_ell[None]], axis=0))
+        n1 = len(T_links)
+        q_links, q_joints, q_ell = q[:n1], q[n1:-1], q[-1]
+        put = self.put
         with style.atomic(self.scene):
-            self.links.batched_positions = T_links[:, :3, 3]
-            self.links.batched_wxyzs = style.wxyz(T_links[:, :3, :3])
-            self.links.batched_scales = scales
+            put(self.links, "batched_positions", T_links[:, :3, 3])
+            put(self.links, "batched_wxyzs", q_links)
+            put(self.links, "batched_scales", np.stack([r, r, lengths], axis=-1))
             for kind, idx in (("revolute", self.revolute), ("prismatic", self.prismatic)):
                 if idx:
-                    T_j = geometry.axis_frame(s.frames[idx, :3, 3], s.axes.direction[idx])
-                    self.joints[kind].batched_positions = T_j[:, :3, 3]
-                    self.joints[kind].batched_wxyzs = style.wxyz(T_j[:, :3, :3])
+                    put(self.joints[kind], "batched_positions", T_joints[idx, :3, 3])
+                    put(self.joints[kind], "batched_wxyzs", q_joints[idx])
         self.ee.update(s.T)
-        R, radii = s.ellipsoid
-        self.ellipsoid.position = s.T[:3, 3]
-        self.ellipsoid.wxyz = style.wxyz(R)
-        self.ellipsoid.scale = tuple(float(r) for r in np.maximum(radii * self.ellipsoid_scale, 1e-4))
+        put(self.ellipsoid, "position", s.T[:3, 3])
+        put(self.ellipsoid, "wxyz", q_ell)
+        put(self.ellipsoid, "scale", tuple(float(x) for x in np.maximum(radii * self.ellipsoid_scale, 1e-4)))
         self._draw_screws(s)
         self.state = s
 

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import numpy as np
 
 import screwcore as sc
@@ -9,6 +11,18 @@ from screwcore import geometry
 
 from . import style
 from .screw_axis import ScrewAxisView
+
+
+class FieldData(NamedTuple):
+    """The field on its grid: the points that move, their velocities and speeds."""
+
+    axis: sc.ScrewAxis
+    grid: np.ndarray
+    velocities: np.ndarray
+    speed: np.ndarray
+    max_speed: float
+    extent: float
+    density: int
 
 
 class VelocityFieldView:
@@ -28,9 +42,7 @@ class VelocityFieldView:
         n = self.density**3
         self.arrows = scene.add_arrows(f"{prefix}/arrows", np.zeros((n, 2, 3)), np.zeros((n, 3), dtype=np.uint8))
         self.axis = ScrewAxisView(scene, f"{prefix}/axis", length=4 * self.extent) if axis else None
-        self.grid: np.ndarray | None = None
-        self.velocities: np.ndarray | None = None
-        self.max_speed = 0.0
+        self.data: FieldData | None = None
 
     @property
     def visible(self) -> bool:
@@ -45,34 +57,47 @@ class VelocityFieldView:
         """The number of arrows drawn."""
         return len(self.arrows.points)
 
-    def compute(self, V, near=(0.0, 0.0, 0.0), extent: float | None = None, density: int | None = None):
-        """Everything update() draws, without touching the scene (raises ValueError on bad input)."""
+    def compute(self, V, near=(0.0, 0.0, 0.0), extent: float | None = None, density: int | None = None) -> FieldData:
+        """Everything draw() needs, without touching the scene (raises ValueError on bad input)."""
         extent = self.extent if extent is None else float(extent)
         density = self.density if density is None else int(density)
         axis = sc.screw_axis(V)
         centre = geometry.nearest_axis_point(axis.point, axis.direction, near)
         grid = geometry.axis_grid(centre, axis.direction, extent, density)
         vel = sc.point_velocity(V, grid)
-        return axis, grid, vel, extent, density
-
-    def update(self, V, near=(0.0, 0.0, 0.0), extent: float | None = None, density: int | None = None) -> None:
-        axis, grid, vel, extent, density = self.compute(V, near, extent, density)
         speed = np.linalg.norm(vel, axis=-1)
         top = float(speed.max(initial=0.0))
         moving = speed > 1e-9 * top
         if not moving.all():
             grid, vel, speed = grid[moving], vel[moving], speed[moving]
-        spacing = 2 * extent / max(density - 1, 1)
-        k = 0.9 * spacing / top if top > 0 else 0.0
-        points = np.stack([grid, grid + vel * k], axis=1)
+        return FieldData(axis, grid, vel, speed, top, extent, density)
+
+    def draw(self, d: FieldData) -> None:
+        spacing = 2 * d.extent / max(d.density - 1, 1)
+        k = 0.9 * spacing / d.max_speed if d.max_speed > 0 else 0.0
+        points = np.stack([d.grid, d.grid + d.velocities * k], axis=1)
         with style.atomic(self.scene):
-            if density != self.density or extent != self.extent or self.grid is None:
+            if d.density != self.density or d.extent != self.extent or self.data is None:
                 self.arrows.shaft_radius = 0.025 * spacing
                 self.arrows.head_radius = 0.08 * spacing
                 self.arrows.head_length = 0.25 * spacing
             self.arrows.points = points
-            self.arrows.colors = style.speed_colors(speed)
-        self.extent, self.density = extent, density
-        self.grid, self.velocities, self.max_speed = grid, vel, top
+            self.arrows.colors = style.speed_colors(d.speed)
+        self.extent, self.density, self.data = d.extent, d.density, d
         if self.axis is not None:
-            self.axis.update(axis)
+            self.axis.update(d.axis)
+
+    def update(self, V, near=(0.0, 0.0, 0.0), extent: float | None = None, density: int | None = None) -> None:
+        self.draw(self.compute(V, near, extent, density))
+
+    @property
+    def grid(self):
+        return None if self.data is None else self.data.grid
+
+    @property
+    def velocities(self):
+        return None if self.data is None else self.data.velocities
+
+    @property
+    def max_speed(self) -> float:
+        return 0.0 if self.data is None else self.data.max_speed

@@ -14,6 +14,7 @@ class FrameView:
         )
         self.label = scene.add_label(f"{prefix}/label", label, font_screen_scale=0.8)
         self.T: np.ndarray | None = None
+        self.put = style.Assigner()
 
     @property
     def visible(self) -> bool:
@@ -25,8 +26,8 @@ class FrameView:
 
     def update(self, T, label: str | None = None) -> None:
         T = np.asarray(T, dtype=float)
-        self.frame.position = T[:3, 3]
-        self.frame.wxyz = style.wxyz(T[:3, :3])
+        self.put(self.frame, "position", T[:3, 3])
+        self.put(self.frame, "wxyz", style.wxyz(T[:3, :3]))
         if label is not None:
-            self.label.text = label
+            self.put(self.label, "text", label)
         self.T = T

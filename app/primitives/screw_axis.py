@@ -60,6 +60,7 @@ class ScrewAxesView:
             scene.add_label(f"{prefix}/label{i}", "", font_screen_scale=0.8, visible=labels) for i in range(count)
         ]
         self.axes: ScrewAxis | None = None
+        self.put = style.Assigner()
 
     @property
     def visible(self) -> bool:
@@ -96,13 +97,14 @@ class ScrewAxesView:
         arrows = np.stack([start, start + direction * self.arrow_length], axis=1)
         colors = np.array([style.pitch_color(h) for h in pitch], dtype=np.uint8)
         label_at = np.where(translation[:, None], arrows[:, 1], centre + half)
-        self.lines.points = lines
-        self.lines.colors = np.repeat(colors[:, None, :], 2, axis=1)
-        self.arrows.points = arrows
-        self.arrows.colors = colors
+        put = self.put
+        put(self.lines, "points", lines)
+        put(self.lines, "colors", np.repeat(colors[:, None, :], 2, axis=1))
+        put(self.arrows, "points", arrows)
+        put(self.arrows, "colors", colors)
         for i, label in enumerate(self.labels):
-            label.position = label_at[i]
-            label.text = self.label_text(i, float(pitch[i]), float(magnitude[i]))
+            put(label, "position", label_at[i])
+            put(label, "text", self.label_text(i, float(pitch[i]), float(magnitude[i])))
         self.axes = axes
 
 

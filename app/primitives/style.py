@@ -108,3 +108,19 @@ def atomic(scene):
     """The scene's `atomic()` context (its websocket's): the browser applies the updates inside together."""
     interface = getattr(scene, "_websock_interface", None)
     return interface.atomic() if hasattr(interface, "atomic") else contextlib.nullcontext()
+
+
+class Assigner:
+    """put(handle, name, value): assign a handle property unless it equals the last value put there
+    (a bytes comparison, cheaper than viser's own check; viser sends nothing for unchanged values either)."""
+
+    def __init__(self):
+        self._last: dict[tuple[int, str], object] = {}
+
+    def __call__(self, handle, name: str, value) -> None:
+        token = value if isinstance(value, str | bool) else np.asarray(value, dtype=np.float64).tobytes()
+        key = (id(handle), name)
+        if self._last.get(key) == token:
+            return
+        setattr(handle, name, value)
+        self._last[key] = token

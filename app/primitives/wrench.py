@@ -91,4 +91,4 @@ class WrenchView:
             self.couple.position = pose[:3, 3]
             self.couple.wxyz = style.wxyz(pose[:3, :3])
             self.couple_label.text = f"c = {style.vec(c)} N·m"
-        self.axis.update(axis)
+        self.axis.update(axis, anchor=p)
