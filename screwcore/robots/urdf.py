@@ -307,7 +307,7 @@ def robot_from_urdf(path: Path, base_link=None, tip_link=None, meshes=True) -> R
         if why:
             raise RobotFileError(
                 f"{path}: line {j.line}: joint {j.name!r} on the chain {base} → {tip} is {why}, which is not "
-                f"supported; choose tip_link above it (e.g. {j.parent!r})"
+                f"supported; choose tip_link above it (e.g. {j.parent!r}) or base_link below it (e.g. {j.child!r})"
             )
     poses = zero_poses(root, children)
     to_base = np.linalg.inv(poses[base])
