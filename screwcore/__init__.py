@@ -30,7 +30,7 @@ from .screws import (
     twist_from_screw,
     wrench_from_force,
 )
-from .se3 import ad, adjoint, exp_se3, hat, inv_se3, log_se3, vee
+from .se3 import ad, adjoint, exp_se3, exp_se3_series, hat, inv_se3, log_se3, vee
 from .so3 import exp_so3, log_so3, skew, unskew
 
 __all__ = [
@@ -40,6 +40,7 @@ __all__ = [
     "ad",
     "adjoint",
     "exp_se3",
+    "exp_se3_series",
     "exp_so3",
     "fk_body",
     "fk_jacobian_space",

@@ -114,3 +114,18 @@ def _apply_adjoint(R: np.ndarray, p: np.ndarray, V: np.ndarray) -> np.ndarray:
     Rw = np.einsum("...ij,...j->...i", R, V[..., :3])
     Rv = np.einsum("...ij,...j->...i", R, V[..., 3:])
     return np.concatenate([Rw, np.cross(p, Rw) + Rv], axis=-1)
+
+
+def exp_se3_series(V, terms: int) -> np.ndarray:
+    """The partial sum I + [V] + [V]²/2! + ⋯ + [V]^terms/terms! of exp([V]) (terms ≥ 0).
+
+    terms = 1 is the small-angle approximation I + [V]; its rotation block is not a rotation."""
+    if not (isinstance(terms, int | np.integer) and not isinstance(terms, bool) and terms >= 0):
+        raise ValueError(f"terms must be a non-negative integer, got {terms!r}")
+    X = hat(V)
+    out = np.broadcast_to(np.eye(4), X.shape).copy()
+    power = out.copy()
+    for k in range(1, int(terms) + 1):
+        power = power @ X / k
+        out = out + power
+    return out

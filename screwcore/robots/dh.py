@@ -84,6 +84,16 @@ def dh_fk(table: DHTable, q) -> np.ndarray:
     return T @ table.tool
 
 
+def dh_frames(table: DHTable, q) -> np.ndarray:
+    """The DH frames (..., n + 1, 4, 4) at q: base · A_1(q_1) ⋯ A_i(q_i) for i = 0 … n (frame 0 is base;
+    the tool transform is not applied: dh_fk(table, q) = dh_frames(table, q)[..., n, :, :] · tool)."""
+    A = dh_joint_matrices(table, q)
+    F = [np.broadcast_to(table.base, A.shape[:-3] + (4, 4))]
+    for i in range(A.shape[-3]):
+        F.append(F[-1] @ A[..., i, :, :])
+    return np.stack(F, axis=-3)
+
+
 def dh_to_poe(table: DHTable) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(S (n, 6), M (4, 4), link_frames (n + 1, 4, 4)) from the DH frames at q = 0.
 
