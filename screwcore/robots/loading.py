@@ -81,7 +81,7 @@ def read_mapping(path: Path) -> dict:
 
             data = yaml.safe_load(text)
     except Exception as exc:  # the parsers' own errors carry line and column
-        msg = " ".join(str(exc).split())
+        msg = " ".join(str(exc).replace('in "<unicode string>", ', "").split())
         raise RobotFileError(f"{path}: malformed {path.suffix[1:].upper()}: {msg}") from None
     if not isinstance(data, dict):
         raise RobotFileError(f"{path}: top level must be a mapping, got {type(data).__name__}")
