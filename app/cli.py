@@ -95,7 +95,13 @@ def _run_robot(args) -> int:
     return serve(args, "robot", {"robot": robot})
 
 
-SUBCOMMANDS = [_playground, _wrench, _robot]
+def _lessons(sub) -> None:
+    from lessons.cli import add_subcommands  # `lessons`, `lesson ID`, `export ID -o FILE.html`
+
+    add_subcommands(sub)
+
+
+SUBCOMMANDS = [_playground, _wrench, _robot, _lessons]
 
 
 def build_parser() -> argparse.ArgumentParser:

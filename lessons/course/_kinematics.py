@@ -1,0 +1,66 @@
+"""Shared pieces of lessons 5–8 (the exponential, POE, adjoint and Jacobian lessons): angles written
+as multiples of π, the planar 3R arm for any link lengths, and the DH tables beside the POE models."""
+
+from __future__ import annotations
+
+import math
+from fractions import Fraction
+
+import numpy as np
+
+import screwcore as sc
+from screwcore.robots.dh import DHTable
+
+Z = np.array([0.0, 0.0, 1.0])
+
+
+def angle_tex(theta: float) -> str:
+    """θ as LaTeX: 0, \\pi/2, -2\\pi/3, \\pi (a multiple of π/12), else a decimal."""
+    f = Fraction(theta / math.pi).limit_denominator(12)
+    if abs(float(f) * math.pi - theta) > 1e-9:
+        return f"{theta:.4f}".rstrip("0").rstrip(".")
+    if f == 0:
+        return "0"
+    sign = "-" if f < 0 else ""
+    n, d = abs(f.numerator), f.denominator
+    top = r"\pi" if n == 1 else f"{n}\\pi"
+    return sign + (top if d == 1 else f"{top}/{d}")
+
+
+def angles_tex(thetas) -> str:
+    return "(" + ", ".join(angle_tex(float(t)) for t in thetas) + ")"
+
+
+def planar_3r(lengths) -> tuple[np.ndarray, np.ndarray]:
+    """(S (3, 6), M) of the planar 3R arm stretched along x at home: joints about z at x = 0, L₁, L₁ + L₂,
+    the tool frame (axes parallel to the space frame) at x = L₁ + L₂ + L₃."""
+    L = np.asarray(lengths, dtype=float)
+    joints = np.stack([[0.0, 0.0, 0.0], [L[0], 0.0, 0.0], [L[0] + L[1], 0.0, 0.0]])
+    S = sc.twist_from_screw(joints, Z, 0.0)
+    M = np.eye(4)
+    M[0, 3] = L.sum()
+    return S, M
+
+
+def planar_3r_dh(lengths) -> DHTable:
+    """The same arm as a standard DH table: a_i = L_i, α_i = d_i = θ_i⁰ = 0."""
+    L = np.asarray(lengths, dtype=float)
+    zero = np.zeros(3)
+    return DHTable("standard", L, zero, zero, zero, ["revolute"] * 3, np.eye(4), np.eye(4))
+
+
+def ur5_dh() -> DHTable:
+    """Universal Robots' standard DH table of the UR5 (d₁, a₂, a₃, d₄, d₅, d₆ with α = (π/2, 0, 0, π/2,
+    −π/2, 0)) in Modern Robotics' dimensions (Example 4.5), seen from a base turned by π about z: this is
+    the shipped POE model assets/robots/ur5.yaml (tests/test_exp_series_dh_frames.py checks it)."""
+    h = math.pi / 2
+    return DHTable(
+        "standard",
+        np.array([0.0, -0.425, -0.392, 0.0, 0.0, 0.0]),
+        np.array([h, 0.0, 0.0, h, -h, 0.0]),
+        np.array([0.089, 0.0, 0.0, 0.109, 0.095, 0.082]),
+        np.zeros(6),
+        ["revolute"] * 6,
+        np.diag([-1.0, -1.0, 1.0, 1.0]),
+        np.eye(4),
+    )
