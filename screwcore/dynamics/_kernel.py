@@ -202,7 +202,7 @@ def cholesky_solve(M, b, sqrt):
     inv = [ZERO] * n
     for j in range(n):
         d = M[j][j] - dot(L[j][:j], L[j][:j])
-        if d is ZERO or np.any(np.asarray(d) <= 0.0):
+        if d is ZERO or np.any(np.asarray(d) <= 1e-12 * np.abs(np.asarray(M[j][j]))):
             raise ValueError("the mass matrix is not positive definite at theta (a link inertia is singular)")
         L[j][j] = sqrt(d)
         inv[j] = 1.0 / L[j][j]
