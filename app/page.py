@@ -54,6 +54,8 @@ def guarded(client: viser.ClientHandle, fn=None, *, title: str = "Something went
             log.exception("callback %s failed for client %s", getattr(fn, "__name__", fn), client.client_id)
             notify_error(client, title, exc)
             return None
+        finally:
+            client.flush()  # send what the callback queued now, not at viser's next 1/60 s message window
 
     return wrapper
 
