@@ -62,22 +62,6 @@ class Polyline:
             self.handle.visible = visible
 
 
-class AxisLine:
-    """A screw axis: the line through `point` along `direction`, with a text label near `point`."""
-
-    def __init__(self, scene, name: str, color=RED, half_length: float = 3.0):
-        self.half = half_length
-        self.line = Polyline(scene, name + "/line", color, thickness=4.0)
-        self.label = scene.add_label(name + "/label", "", font_screen_scale=0.9)
-
-    def update(self, point, direction, text: str = "", visible: bool = True) -> None:
-        point, direction = np.asarray(point, float), np.asarray(direction, float)
-        self.line.update([point - self.half * direction, point + self.half * direction], visible)
-        self.label.position = tuple(point + 0.6 * self.half * direction)
-        self.label.text = text
-        self.label.visible = visible and bool(text)
-
-
 class Pose:
     """A coordinate frame (with an optional box as the body) at a 4×4 pose."""
 

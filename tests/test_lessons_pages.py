@@ -102,7 +102,7 @@ def test_lesson_page_exercise_progress_and_navigation(app):
     page.lesson.rate.value = 1.0
     assert not tab.notes
     # next lesson, then contents; progress stays with the tab
-    old_line = page.lesson.axis.line.handle
+    old_line = page.lesson.axis.lines
     click(page.next_button)
     nxt = app.page(tab)
     assert nxt.lesson_cls.id == "pitch" and old_line._impl.removed and page.lesson.closed

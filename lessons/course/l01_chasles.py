@@ -7,6 +7,7 @@ import math
 import numpy as np
 
 import screwcore as sc
+from app.primitives import FrameView, ScrewAxisView
 from lessons import params as rp
 from lessons import views
 from lessons.exercise import Exercise
@@ -158,9 +159,10 @@ Two special cases: if $R_0 = R_1$ the move is a pure translation, the angle is $
 is infinite (the axis has gone off to infinity; lesson 3); if the move has no slide ($d = 0$),
 it is a pure rotation about the axis, pitch $0$.
 
-**In the scene:** the grey ghost is the body at $T_0$, the green ghost at $T_1$ (set it with the
-sliders), the orange box walks along the screw from one to the other (press *play* or drag *time*); the red line
-is the screw axis and the grey curve the helix traced by the box's origin.
+**In the scene:** the frames $T_0$ and $T_1$ (set $T_1$ with the sliders); the orange box walks
+along the screw from one to the other (press *play* or drag *time*). The line is the screw axis,
+coloured by its pitch (blue: zero, orange: positive, purple: negative; a pure translation shows
+as a green arrow, a direction only), and the grey curve is the helix traced by the box's origin.
 """
 
     T0 = sc.exp_se3(np.array([0.0, 0.0, -0.5, -1.0, -0.5, 0.0]))
@@ -172,11 +174,10 @@ is the screw axis and the grey curve the helix traced by the box's origin.
         self.yaw = self.slider("T₁ turn about z (°)", -180.0, 180.0, 5.0, 90.0)
         self.tilt = self.slider("T₁ turn about x (°)", -180.0, 180.0, 5.0, 30.0)
         self.values = self.readout()
-        box = (0.4, 0.25, 0.15)
-        self.start = views.Pose(self.scene, self.name("T0"), 0.3, box=box, box_color=views.GREY, opacity=0.35)
-        self.goal = views.Pose(self.scene, self.name("T1"), 0.3, box=box, box_color=views.GREEN, opacity=0.35)
-        self.body = views.Pose(self.scene, self.name("T"), 0.4, box=box)
-        self.axis = views.AxisLine(self.scene, self.name("axis"), half_length=4.0)
+        self.start = FrameView(self.scene, self.name("T0"), "T₀", axes_length=0.4)
+        self.goal = FrameView(self.scene, self.name("T1"), "T₁", axes_length=0.4)
+        self.body = views.Pose(self.scene, self.name("T"), 0.3, box=(0.4, 0.25, 0.15))
+        self.axis = ScrewAxisView(self.scene, self.name("axis"), length=8.0)
         self.path = views.Polyline(self.scene, self.name("path"))
         self.start.update(self.T0)
 
@@ -195,18 +196,17 @@ is the screw axis and the grey curve the helix traced by the box's origin.
         self.goal.update(T1)
         self.body.update(self.T0 @ sc.exp_se3(self.t * S_theta))
         self.path.update(poses[:, :3, 3])
+        self.axis.visible = bool(np.any(S_theta))
         if not np.any(S_theta):
-            self.axis.update(np.zeros(3), np.array([0.0, 0.0, 1.0]), visible=False)
             self.show(self.values, "$T_1 = T_0$: no displacement, no axis.")
             return
         V_space = sc.transform_twist(self.T0, S_theta)  # the same screw, in fixed-frame coordinates
         ax = sc.screw_axis(V_space)
         theta = float(np.linalg.norm(S_theta[:3]))
+        self.axis.update(ax, anchor=self.T0[:3, 3])
         if math.isinf(ax.pitch):
-            self.axis.update(self.T0[:3, 3], ax.direction, "translation: axis at infinity")
             what = f"pure translation by $d = {num(ax.magnitude, 3)}$ m: $\\theta = 0$, $h = \\infty$"
         else:
-            self.axis.update(ax.point, ax.direction, f"h = {ax.pitch:.2f} m/rad")
             what = (
                 f"$\\theta = {num(theta, 3)}$ rad, $d = h\\theta = {num(ax.pitch * theta, 3)}$ m, "
                 f"$h = {num(ax.pitch, 3)}$ m/rad  \naxis through ${vec(ax.point, 2)}$ along ${vec(ax.direction, 2)}$"

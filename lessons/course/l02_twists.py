@@ -7,6 +7,7 @@ import math
 import numpy as np
 
 import screwcore as sc
+from app.primitives import ScrewAxisView, TwistView
 from lessons import params as rp
 from lessons import views
 from lessons.exercise import Exercise
@@ -140,9 +141,10 @@ relative to the axis point, so it moves with $\omega \times (0 - q)$. The second
 $\omega = (0, 0, 3)$ and $v = -(0, 0, 3) \times (2, 0, 0) = (0, -6, 0)$: the body point at the
 origin, 2 m from the hinge, moves at 6 m/s in $-y$. So $V = (0, 0, 3, 0, -6, 0)$.
 
-In the scene the red line is the screw axis, the green arrow $\omega$, the blue arrow $v$ at the
-origin, split into $-\omega\times q$ (purple) and $h\omega$ (orange); the grey curve is the path
-the origin point would follow over one turn. The controls start at the example above.
+In the scene the line is the screw axis (blue for pitch $0$, orange or purple for a right- or
+left-handed screw), the red arrow is $\omega$ and the blue arrow $v$, both drawn at the origin;
+$v$ is split into $-\omega\times q$ (thin purple) and $h\omega$ (thin orange). The grey curve is
+the path the origin point would follow over one turn. The controls start at the example above.
 """
 
     def build(self):
@@ -154,11 +156,10 @@ the origin point would follow over one turn. The controls start at the example a
         self.h = self.slider("pitch h (m/rad)", -1.0, 1.0, 0.05, 0.0)
         self.scale = self.slider("arrow scale", 0.05, 1.0, 0.05, 0.3)
         self.values = self.readout()
-        self.axis = views.AxisLine(self.scene, self.name("axis"))
-        self.w_arrow = views.Arrows(self.scene, self.name("omega"), views.GREEN)
-        self.v_arrow = views.Arrows(self.scene, self.name("v"), views.BLUE)
-        self.parts = views.Arrows(self.scene, self.name("v-parts"), views.PURPLE, 0.01, 0.03, 0.06)
-        self.slide = views.Arrows(self.scene, self.name("v-slide"), views.ORANGE, 0.01, 0.03, 0.06)
+        self.axis = ScrewAxisView(self.scene, self.name("axis"), length=6.0)
+        self.arrows = TwistView(self.scene, self.name("twist"))
+        self.parts = views.Arrows(self.scene, self.name("v-parts"), views.PURPLE, 0.008, 0.025, 0.05)
+        self.slide = views.Arrows(self.scene, self.name("v-slide"), views.ORANGE, 0.008, 0.025, 0.05)
         self.path = views.Polyline(self.scene, self.name("path"))
         self.origin = views.Points(self.scene, self.name("origin"))
 
@@ -174,16 +175,15 @@ the origin point would follow over one turn. The controls start at the example a
         w, v = V[:3], V[3:]
         self.origin.update(np.zeros((1, 3)))
         moving = bool(np.any(V != 0))
+        self.axis.visible = moving
         if moving:
-            ax = sc.screw_axis(V)
-            self.axis.update(ax.point, ax.direction, f"h = {ax.pitch:.2f} m/rad")
+            self.axis.update(sc.screw_axis(V), anchor=q)
             t = np.linspace(0.0, 2 * math.pi / abs(self.rate.value), 97)
             self.path.update(sc.exp_se3(V * t[:, None])[:, :3, 3])
         else:
-            self.axis.update(q, s, visible=False)
             self.path.update(np.zeros((2, 3)), visible=False)
-        self.w_arrow.update(q, k * w)
-        self.v_arrow.update(np.zeros(3), k * v)
+        self.arrows.scale = k
+        self.arrows.update(V)
         self.parts.update(np.zeros(3), -k * np.cross(w, q))
         self.slide.update(-k * np.cross(w, q), k * self.h.value * w)
         self.show(

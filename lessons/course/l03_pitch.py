@@ -7,6 +7,7 @@ import math
 import numpy as np
 
 import screwcore as sc
+from app.primitives import ScrewAxisView
 from lessons import params as rp
 from lessons import views
 from lessons.exercise import Exercise
@@ -142,7 +143,8 @@ fixed and let $\omega$ shrink: then $h = |h\omega|/|\omega|$ grows without bound
 translation is the end of the road $h \to \infty$.
 
 **In the scene:** the origin's velocity is held at $u = 1$ m/s along $y$ plus the slide. Move
-*1/R* towards $0$ to push the axis (red) away and watch the paths (grey) of a row of body points
+*1/R* towards $0$ to push the axis away (its colour tells the pitch class: blue zero, orange or
+purple finite, green infinite — then only its direction is drawn) and watch the paths (grey) of a row of body points
 straighten; set the pitch to see them become helices.
 """
 
@@ -151,7 +153,7 @@ straighten; set the pitch to see them become helices.
         self.h = self.slider("pitch h (m/rad)", -1.0, 1.0, 0.05, 0.0)
         self.duration_s = self.slider("path duration (s)", 0.5, 8.0, 0.5, 4.0)
         self.values = self.readout()
-        self.axis = views.AxisLine(self.scene, self.name("axis"), half_length=3.0)
+        self.axis = ScrewAxisView(self.scene, self.name("axis"), length=6.0)
         self.paths = views.Polyline(self.scene, self.name("paths"))
         self.points = views.Points(self.scene, self.name("points"))
         self.vel = views.Arrows(self.scene, self.name("velocities"), views.BLUE, 0.015, 0.04, 0.08)
@@ -174,13 +176,12 @@ straighten; set the pitch to see them become helices.
         self.paths.update(paths)
         self.points.update(body)
         self.vel.update(body, sc.point_velocity(V, body))
+        self.axis.update(ax, anchor=np.zeros(3))
         if math.isinf(ax.pitch):
-            self.axis.update(np.zeros(3), ax.direction, visible=False)
             self.show(self.values, f"$V = {vec(V, 3)}$: $\\omega = 0$, so $h = \\infty$ — a translation.")
         else:
-            self.axis.update(ax.point, ax.direction, f"R = {1 / self.kappa.value:.2f} m, h = {ax.pitch:.2f}")
             self.show(
                 self.values,
-                f"$V = {vec(V, 3)}$  \n"
+                f"$V = {vec(V, 3)}$, axis at $R = {num(1 / self.kappa.value, 3)}$ m  \n"
                 f"$h = \\omega^{{\\mathsf T}}v/\\omega^{{\\mathsf T}}\\omega = {num(ax.pitch, 3)}$ m/rad",
             )

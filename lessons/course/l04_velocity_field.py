@@ -7,6 +7,7 @@ import math
 import numpy as np
 
 import screwcore as sc
+from app.primitives import ScrewAxisView, VelocityFieldView
 from lessons import params as rp
 from lessons import views
 from lessons.exercise import Exercise
@@ -159,9 +160,9 @@ hinge). One more property, true of any rigid motion: two points $a$, $b$ have th
 component along the line joining them, $(v_A - v_B)\cdot(a - b) = 0$; the distance between
 them does not change.
 
-**In the scene:** blue arrows are $v_P$ at sample points: a grid, rings on a cylinder about the
-axis (equal lengths, turning with the ring), or a line crossing the axis (lengths growing with
-the distance). Change the pitch to tilt every arrow into a helix.
+**In the scene:** arrows are $v_P$ at sample points: rings on a cylinder about the axis (equal
+lengths, turning with the ring), a line crossing the axis (lengths growing with the distance), or
+a grid aligned with the axis (coloured by speed). Change the pitch to tilt every arrow into a helix.
 """
 
     def build(self):
@@ -175,15 +176,13 @@ the distance). Change the pitch to tilt every arrow into a helix.
         self.radius = self.slider("cylinder radius (m)", 0.2, 2.5, 0.1, 1.0)
         self.scale = self.slider("arrow scale", 0.05, 1.0, 0.05, 0.3)
         self.values = self.readout()
-        self.axis = views.AxisLine(self.scene, self.name("axis"), half_length=3.0)
+        self.axis = ScrewAxisView(self.scene, self.name("axis"), length=6.0)
+        self.grid_field = VelocityFieldView(self.scene, self.name("grid"), extent=2.0, density=5)
         self.arrows = views.Arrows(self.scene, self.name("field"), views.BLUE, 0.012, 0.035, 0.07)
         self.points = views.Points(self.scene, self.name("points"), size=0.04)
 
     def sample_points(self, q: np.ndarray, s: np.ndarray) -> np.ndarray:
         kind = self.samples.value
-        if kind == "grid":
-            g = np.linspace(-2.0, 2.0, 5)
-            return np.stack(np.meshgrid(g, g, np.linspace(-1.0, 1.0, 3), indexing="ij"), -1).reshape(-1, 3)
         e1, e2 = _frame_about(s)
         if kind == "cylinder":
             phi = np.linspace(0.0, 2 * math.pi, 12, endpoint=False)
@@ -197,17 +196,25 @@ the distance). Change the pitch to tilt every arrow into a helix.
         s = np.array([math.cos(el) * math.cos(az), math.cos(el) * math.sin(az), math.sin(el)])
         q = np.array([self.qx.value, self.qy.value, 0.0])
         V = sc.twist_from_screw(q, s, self.h.value, self.rate.value)
-        P = self.sample_points(q, s)
-        vP = sc.point_velocity(V, P)
-        self.points.update(P)
-        self.arrows.update(P, self.scale.value * vP)
+        grid = self.samples.value == "grid"
         self.radius.visible = self.samples.value == "cylinder"
+        self.scale.visible = not grid
+        self.axis.visible = self.grid_field.visible = bool(np.any(V))
         if not np.any(V):
-            self.axis.update(q, s, visible=False)
             self.show(self.values, "$V = 0$: every point is at rest.")
             return
         ax = sc.screw_axis(V)
-        self.axis.update(ax.point, ax.direction, f"h = {ax.pitch:.2f} m/rad")
+        self.axis.update(ax, anchor=q)
+        self.grid_field.visible = grid
+        if grid:  # the app's field view: an axis-aligned grid, arrows scaled to the fastest
+            self.grid_field.update(V, near=q)
+            vP = self.grid_field.velocities
+        else:
+            P = self.sample_points(q, s)
+            vP = sc.point_velocity(V, P)
+            self.points.update(P)
+            self.arrows.update(P, self.scale.value * vP)
+        self.points.handle.visible = self.arrows.handle.visible = not grid
         speeds = np.linalg.norm(vP, axis=-1)
         self.show(
             self.values,
