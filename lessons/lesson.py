@@ -1,54 +1,11 @@
-"""The lesson format. One lesson = one module `lessons/course/lNN_<slug>.py` defining one Lesson subclass.
+"""The lesson format: one lesson = one module `lessons/course/lNN_<slug>.py` with one Lesson subclass.
 
-Template (copy, rename, fill in; the catalog finds it by itself, the tests test it by themselves):
-
-    import numpy as np
-    import screwcore as sc
-    from lessons.exercise import Exercise
-    from lessons.latexfmt import TWIST, num, vec
-    from lessons.lesson import Lesson
-
-    class HingeTwist(Exercise):
-        key = "hinge"                      # unique within the lesson
-        title = "The twist of a hinge"
-        labels = TWIST                     # LaTeX names of the answer's components (optional)
-
-        def params(self, rng):             # random numbers from rng only (per-tab RNG)
-            return {"q": rng.integers(-3, 4, 3).astype(float), "rate": float(rng.integers(1, 5))}
-
-        def prompt(self, p):               # markdown + LaTeX
-            return f"A hinge along $z$ through $q = {vec(p['q'])}$ turns at {num(p['rate'])} rad/s. Find $V$."
-
-        def answer(self, p):               # computed by screwcore from p alone
-            return sc.twist_from_screw(p["q"], [0, 0, 1], 0.0, p["rate"])
-
-        def hint(self, p):
-            return r"$v = -\\omega \\times q$."
-
-        def solution(self, p):
-            return f"$V = {vec(self.answer(p))}$."
-
-    class MyLesson(Lesson):
-        id = "my-topic"                    # URL/CLI id: `screwlab lesson my-topic`
-        number = 5                         # position in the course (unique)
-        title = "My topic"
-        summary = "One line for the table of contents."
-        text = r\"\"\"Markdown with $inline$ and $$display$$ LaTeX (write \\lbrack for a '[' in a matrix cell).\"\"\"
-        exercises = (HingeTwist(), AnotherExercise())   # at least two
-        duration = 0.0                     # > 0: animated over self.t in [0, 1] (Play button, export records it)
-
-        def build(self):                   # create scene nodes (names from self.name) and controls, once
-            self.rate = self.slider("rate (rad/s)", 0.0, 5.0, 0.1, 3.0)
-            self.axis = self.scene.add_line_segments(self.name("axis"), np.zeros((1, 2, 3)), (200, 0, 0))
-
-        def update(self):                  # redraw from the controls' current .value (and self.t): assign, never re-add
-            self.axis.points = ...
-
-Rules: nodes go below `self.root` (use `self.name("x")`); controls are made with `self.slider`,
-`self.checkbox`, `self.dropdown`, `self.number_input` (they re-run `update` under the lesson lock and are listed
-in `self.controls` for the tests); readouts via `self.readout(markdown)`, whose `.content` you may set
-with `self.show(handle, markdown)` (math rendered). The scene must depend only on the controls and
-`self.t`, never on exercise parameters. No math in drawing: compute with screwcore, then assign.
+A subclass sets the class attributes `id`, `number`, `title`, `summary`, `text` (Markdown with `$…$` /
+`$$…$$` LaTeX), `exercises` (≥ 2 Exercise instances) and optionally `duration` (> 0: animated over
+`self.t` ∈ [0, 1]), `camera`, `grid`; and defines `build()` (create scene nodes below `self.name(...)`
+and controls with `self.slider` / `checkbox` / `dropdown` / `number_input`, once) and `update()`
+(redraw from the controls' current values and `self.t`, by assignment). lessons/README.md has the
+rules and a template.
 """
 
 from __future__ import annotations
