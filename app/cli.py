@@ -29,18 +29,25 @@ def _net(parser: argparse.ArgumentParser, defaults: bool) -> None:
     )
 
 
-def serve(args: argparse.Namespace, start: str = "home", params: dict | None = None) -> int:
-    """Start the App, print its URL, and serve until Ctrl-C."""
+def start(args: argparse.Namespace, start: str = "home", params: dict | None = None, out=None):
+    """Start the App and print its URL (and the port actually used, when the asked one was busy)."""
     from .server import App
 
+    out = out or sys.stdout
+    app = App(host=args.host, port=args.port, start=start, start_params=params)
+    if args.port not in (0, app.port):
+        print(f"screwlab: port {args.port} is busy; using port {app.port} instead", file=out, flush=True)
+    print(f"screwlab: serving {start} on {app.url}  (Ctrl-C to stop)", file=out, flush=True)
+    return app
+
+
+def serve(args: argparse.Namespace, start_page: str = "home", params: dict | None = None) -> int:
+    """Start the App, print its URL, and serve until Ctrl-C."""
     try:
-        app = App(host=args.host, port=args.port, start=start, start_params=params)
+        app = start(args, start_page, params)
     except OSError as exc:
         print(f"screwlab: cannot serve on {args.host}:{args.port}: {exc}", file=sys.stderr)
         return 1
-    if args.port not in (0, app.port):
-        print(f"screwlab: port {args.port} is busy; using port {app.port} instead", flush=True)
-    print(f"screwlab: serving {start} on {app.url}  (Ctrl-C to stop)", flush=True)
     try:
         while True:
             time.sleep(3600)

@@ -53,7 +53,9 @@ class FakeBrowser:
 
     async def _main(self) -> None:
         try:
-            self._ws = await connect(self.url, subprotocols=[f"viser-v{viser.__version__}"], max_size=None)
+            self._ws = await connect(
+                self.url, subprotocols=[f"viser-v{viser.__version__}"], max_size=None, close_timeout=0.2
+            )
             await self._ws.send(msgspec.msgpack.encode(CAMERA))
         except BaseException as exc:  # reported to the constructor
             self._error = exc
@@ -72,12 +74,14 @@ class FakeBrowser:
         data = msgspec.msgpack.encode(message)
         asyncio.run_coroutine_threadsafe(self._ws.send(data), self._loop).result(5)
 
+    def set_gui(self, handle, value) -> None:
+        """Change a GUI input (or click a button with value=True) as the browser's panel would."""
+        self.send({"type": "GuiUpdateMessage", "uuid": handle._impl.uuid, "updates": {"value": value}})
+
     def close(self) -> None:
+        """Close the connection; the reading loop then ends and so does the thread."""
         if self._ws is not None and self._loop.is_running():
-            try:
-                asyncio.run_coroutine_threadsafe(self._ws.close(), self._loop).result(5)
-            except Exception:
-                pass
+            asyncio.run_coroutine_threadsafe(self._ws.close(), self._loop)
         self._thread.join(5)
 
 

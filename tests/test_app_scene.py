@@ -1,0 +1,389 @@
+"""Scene-graph tests of the app's pages, headless: a real ViserServer on port 0, a raw-websocket tab,
+controls driven by assigning .value, assertions on the scene nodes the page drew."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+import screwcore as sc
+from app.primitives import style
+from app.server import App
+from app.testing import open_tab, wait_for
+from tests.conftest import UR5_M, UR5_S
+
+TOL = 1e-5  # scene arrays are float32
+
+
+def _bytes(x):
+    if isinstance(x, str | bool | int | float) or x is None:
+        return repr(x)
+    try:
+        return np.asarray(x).tobytes()
+    except Exception:
+        return repr(x)
+
+
+def snapshot(client) -> dict[str, tuple]:
+    """Every scene node of this tab: name -> (props, pose, visibility), comparable with ==."""
+    out = {}
+    for name, h in dict(client.scene._handle_from_node_name).items():
+        impl = h._impl
+        props = tuple((k, _bytes(v)) for k, v in sorted(vars(impl.props).items()))
+        out[name] = (props, _bytes(impl.wxyz), _bytes(impl.position), impl.visible)
+    return out
+
+
+def changed(before: dict, after: dict) -> set[str]:
+    assert set(before) == set(after), f"nodes added {set(after) - set(before)}, removed {set(before) - set(after)}"
+    return {k for k in before if before[k] != after[k]}
+
+
+def line_distance(a, b, p) -> float:
+    """Distance of p from the line through a and b."""
+    d = (b - a) / np.linalg.norm(b - a)
+    r = p - a
+    return float(np.linalg.norm(r - np.dot(r, d) * d))
+
+
+@pytest.fixture
+def app():
+    a = App(port=0, start="home")
+    yield a
+    a.stop()
+
+
+@pytest.fixture
+def tab(app):
+    browser, client = open_tab(app.server)
+    wait_for(lambda: app.page(client))
+    yield client
+    browser.close()
+
+
+def node(client, page, *parts):
+    h = client.scene.get_handle_by_name(page.name(*parts))
+    assert h is not None, f"no node {page.name(*parts)}"
+    return h
+
+
+# -- twist playground -------------------------------------------------------------------------------------
+def hinge(app, tab):
+    """The hinge about z through (2, 0, 0) at 3 rad/s, on a grid with the origin on it."""
+    p = app.open(tab, "playground")
+    p.infinite.value = False
+    p.direction.value = (0.0, 0.0, 1.0)
+    p.point.value = (2.0, 0.0, 0.0)
+    p.pitch.value = 0.0
+    p.magnitude.value = 3.0
+    p.extent.value = 2.0
+    p.density.value = 5
+    return p
+
+
+def test_hinge_axis_passes_through_its_point_along_z(app, tab):
+    p = hinge(app, tab)
+    a, b = np.asarray(node(tab, p, "axis", "lines").points[0], dtype=float)
+    assert line_distance(a, b, np.array([2.0, 0, 0])) < TOL
+    d = (b - a) / np.linalg.norm(b - a)
+    assert abs(abs(d[2]) - 1) < TOL
+    label = node(tab, p, "axis", "label0").text
+    assert "h = 0" in label and "3 rad/s" in label
+    assert tuple(node(tab, p, "axis", "arrows").colors[0]) == style.ROTATION
+
+
+def test_hinge_field_arrow_at_origin_points_along_minus_y(app, tab):
+    p = hinge(app, tab)
+    pts = np.asarray(node(tab, p, "field", "arrows").points, dtype=float)
+    assert len(pts) >= 5**3 - 5  # the 5 points on the axis don't move and get no arrow
+    at_origin = np.flatnonzero(np.linalg.norm(pts[:, 0], axis=1) < TOL)
+    assert len(at_origin) == 1
+    v = pts[at_origin[0], 1] - pts[at_origin[0], 0]
+    # ω × (p − q) = 3 ẑ × (−2, 0, 0) = (0, −6, 0)
+    assert np.allclose(v / np.linalg.norm(v), [0, -1, 0], atol=TOL)
+    assert np.allclose(p.field_view.velocities[p.field_view.grid.tolist().index([0.0, 0.0, 0.0])], [0, -6, 0])
+
+
+def test_field_has_thousands_of_arrows_and_is_symmetric_about_the_axis(app, tab):
+    p = app.open(tab, "playground")
+    p.direction.value = (1.0, 1.0, 0.5)
+    p.point.value = (0.5, -0.2, 0.3)
+    p.pitch.value = 0.3
+    pts = np.asarray(node(tab, p, "field", "arrows").points, dtype=float)
+    assert len(pts) >= 2000
+    axis = sc.screw_axis(p.V)
+    # a quarter turn about the axis maps the grid's points onto grid points
+    R = sc.exp_so3(axis.direction * math.pi / 2)
+    starts = pts[:, 0]
+    turned = (starts - axis.point) @ R.T + axis.point
+    dist = np.linalg.norm(turned[:, None, :] - starts[None, :, :], axis=-1).min(axis=1)
+    assert dist.max() < 1e-4
+    # colour by speed: the fastest arrow has the top colour, the slowest the bottom one
+    speed = np.linalg.norm(pts[:, 1] - pts[:, 0], axis=1)
+    colors = np.asarray(node(tab, p, "field", "arrows").colors)
+    assert not np.array_equal(colors[np.argmax(speed)], colors[np.argmin(speed)])
+
+
+def test_pure_translation_is_a_free_arrow_not_a_line(app, tab):
+    p = app.open(tab, "playground")
+    p.direction.value = (1.0, 0.0, 0.0)
+    p.point.value = (0.0, 2.0, 0.0)
+    p.magnitude.value = 2.0
+    p.infinite.value = True
+    lines = np.asarray(node(tab, p, "axis", "lines").points, dtype=float)
+    assert np.allclose(lines[0, 0], lines[0, 1])  # no line drawn
+    arrow = np.asarray(node(tab, p, "axis", "arrows").points, dtype=float)[0]
+    assert np.allclose(arrow[0], [0, 2, 0], atol=TOL)  # starts at q, where the user put it
+    d = arrow[1] - arrow[0]
+    assert np.allclose(d / np.linalg.norm(d), [1, 0, 0], atol=TOL)
+    assert tuple(node(tab, p, "axis", "arrows").colors[0]) == style.TRANSLATION
+    assert "h = ∞" in node(tab, p, "axis", "label0").text
+    # every field arrow is the same velocity v = 2 x̂
+    f = np.asarray(node(tab, p, "field", "arrows").points, dtype=float)
+    v = f[:, 1] - f[:, 0]
+    assert np.allclose(v / np.linalg.norm(v, axis=1, keepdims=True), [1, 0, 0], atol=TOL)
+
+
+def test_screw_motion_follows_the_helix(app, tab):
+    p = app.open(tab, "playground")
+    h, r = 0.2, 0.3
+    p.direction.value = (0.0, 0.0, 1.0)
+    p.point.value = (0.0, 0.0, 0.0)
+    p.pitch.value = h
+    p.magnitude.value = 1.0
+    p.body_point.value = (r, 0.0, 0.0)
+    for theta in (0.5, -1.2, 2.0):
+        p.theta.value = theta
+        marker = np.asarray(node(tab, p, "motion", "path", "marker").position, dtype=float)
+        assert np.allclose(marker, [r * math.cos(theta), r * math.sin(theta), h * theta], atol=TOL)
+        body = node(tab, p, "motion", "motion", "body")
+        assert np.allclose(body.position, [0, 0, h * theta], atol=TOL)
+        # the body is turned by θ about z: its quaternion is (cos θ/2, 0, 0, sin θ/2) up to sign
+        q = np.asarray(body.wxyz, dtype=float)
+        assert abs(abs(np.dot(q, [math.cos(theta / 2), 0, 0, math.sin(theta / 2)])) - 1) < 1e-5
+    path = np.asarray(node(tab, p, "motion", "path", "line").points, dtype=float).reshape(-1, 3)
+    assert np.allclose(np.hypot(path[:, 0], path[:, 1]), r, atol=TOL)
+    assert np.allclose(
+        path[:, 2],
+        h * np.arctan2(path[:, 1], path[:, 0])
+        + 2 * math.pi * h * np.round((path[:, 2] - h * np.arctan2(path[:, 1], path[:, 0])) / (2 * math.pi * h)),
+        atol=1e-4,
+    )
+
+
+def test_theta_slider_moves_only_the_body_and_marker(app, tab):
+    p = app.open(tab, "playground")
+    before = snapshot(tab)
+    p.theta.value = 1.0
+    assert changed(before, snapshot(tab)) == {p.name("motion", "motion", "body"), p.name("motion", "path", "marker")}
+
+
+def test_body_point_changes_only_its_velocity_and_path(app, tab):
+    p = app.open(tab, "playground")
+    before = snapshot(tab)
+    p.body_point.value = (0.5, 0.5, 0.0)
+    got = changed(before, snapshot(tab))
+    expected = {
+        p.name("twist", "v_point"),
+        p.name("twist", "v_point_label"),
+        p.name("twist", "point"),
+        p.name("motion", "path", "line"),
+        p.name("motion", "path", "marker"),
+    }
+    assert got == expected
+
+
+def test_pitch_changes_axis_field_and_motion_but_adds_nothing(app, tab):
+    p = app.open(tab, "playground")
+    before = snapshot(tab)
+    p.pitch.value = 0.5
+    got = changed(before, snapshot(tab))
+    assert p.name("axis", "label0") in got and p.name("field", "arrows") in got
+    assert p.name("axis", "lines") not in got  # same line, only the label (pitch) and colour class
+    assert p.name("motion", "path", "line") in got
+
+
+def test_layer_switches_hide_and_show(app, tab):
+    p = app.open(tab, "playground")
+    for box, part in ((p.show_field, ("field",)), (p.show_axis, ("axis",)), (p.show_path, ("motion", "path"))):
+        box.value = False
+        assert node(tab, p, *part).visible is False
+        box.value = True
+        assert node(tab, p, *part).visible is True
+
+
+def test_invalid_input_notifies_and_leaves_the_picture(app, tab, monkeypatch):
+    p = app.open(tab, "playground")
+    notes = []
+    monkeypatch.setattr(tab, "add_notification", lambda **kw: notes.append(kw))
+    before = snapshot(tab)
+    p.direction.value = (0.0, 0.0, 0.0)
+    assert notes and notes[0]["color"] == "red" and "direction" in notes[0]["body"]
+    assert changed(before, snapshot(tab)) == set()
+
+
+# -- wrench playground ------------------------------------------------------------------------------------
+def test_wrench_axis_pitch_and_power(app, tab):
+    p = app.open(tab, "wrench")
+    p.force.value = (0.0, 0.0, 2.0)
+    p.point.value = (1.0, 0.0, 0.0)
+    p.couple.value = (0.0, 0.0, 1.0)
+    # m = r × f + c = (0, −2, 1); the axis is the force's line through (1, 0, 0); h = f·m/|f|² = 2/4
+    a, b = np.asarray(node(tab, p, "wrench", "axis", "lines").points[0], dtype=float)
+    assert line_distance(a, b, np.array([1.0, 0, 0])) < TOL
+    assert "h = 0.5 m" in node(tab, p, "wrench", "axis", "label0").text
+    f = np.asarray(node(tab, p, "wrench", "force").points[0], dtype=float)
+    assert np.allclose(f[0], [1, 0, 0], atol=TOL) and np.allclose(np.cross(f[1] - f[0], [0, 0, 1]), 0, atol=TOL)
+    assert node(tab, p, "wrench", "couple").visible
+    p.omega.value = (0.0, 0.0, 1.0)
+    p.v.value = (0.0, 0.0, 0.0)
+    p.show_twist.value = True
+    assert "= 1 W" in p.readout.content  # ω·m = 1
+
+
+# -- robot view -------------------------------------------------------------------------------------------
+def set_theta(page, theta):
+    for s, t in zip(page.joint_sliders, theta):
+        s.value = float(t)
+    return np.array([s.value for s in page.joint_sliders])
+
+
+def ur5_joint_axis(theta, i):
+    """Joint i's axis at θ, derived from the home axis: exp([S_1]θ_1)⋯exp([S_{i−1}]θ_{i−1}) moves it."""
+    T = np.eye(4)
+    for k in range(i):
+        T = T @ sc.exp_se3(UR5_S[k] * theta[k])
+    w, v = UR5_S[i, :3], UR5_S[i, 3:]
+    q = np.cross(w, v)  # |w| = 1: a point on the home axis
+    return T[:3, :3] @ q + T[:3, 3], T[:3, :3] @ w
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_ur5_end_effector_frame_and_joint_axes(app, tab, seed):
+    p = app.open(tab, "robot", robot="ur5")
+    assert [s.label for s in p.joint_sliders] == [
+        "shoulder_pan",
+        "shoulder_lift",
+        "elbow",
+        "wrist_1",
+        "wrist_2",
+        "wrist_3",
+    ]
+    theta = set_theta(p, np.random.default_rng(seed).uniform(-2.5, 2.5, 6))
+    T = sc.fk_space(UR5_M, UR5_S, theta)
+    ee = node(tab, p, "chain", "ee")
+    assert np.allclose(ee.position, T[:3, 3], atol=TOL)
+    R = sc.exp_so3(np.zeros(3))
+    q = np.asarray(ee.wxyz, dtype=float)
+    w, x, y, z = q
+    R = np.array(
+        [
+            [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+            [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+            [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
+        ]
+    )
+    assert np.allclose(R, T[:3, :3], atol=1e-5)
+    lines = np.asarray(node(tab, p, "chain", "screws", "lines").points, dtype=float)
+    J = sc.jacobian_space(UR5_S, theta)
+    for i in range(6):
+        a, b = lines[i]
+        d = (b - a) / np.linalg.norm(b - a)
+        ax = sc.screw_axis(J[:, i])
+        assert line_distance(a, b, ax.point) < 1e-5 and abs(abs(d @ ax.direction) - 1) < 1e-6
+        q_i, w_i = ur5_joint_axis(theta, i)
+        assert line_distance(a, b, q_i) < 1e-5 and abs(abs(d @ w_i) - 1) < 1e-6
+        assert "h = 0" in node(tab, p, "chain", "screws", f"label{i}").text
+
+
+def test_body_screws_are_the_same_lines_in_the_tool_frame(app, tab):
+    p = app.open(tab, "robot", robot="ur5")
+    theta = set_theta(p, [0.3, -0.7, 1.1, 0.2, -0.4, 0.9])
+    space = np.asarray(node(tab, p, "chain", "screws", "lines").points, dtype=float)
+    p.screw_frame.value = "body"
+    assert not node(tab, p, "chain", "screws").visible and node(tab, p, "chain", "ee", "body_screws").visible
+    body = np.asarray(node(tab, p, "chain", "ee", "body_screws", "lines").points, dtype=float)
+    T = sc.fk_space(UR5_M, UR5_S, theta)
+    world = body @ T[:3, :3].T + T[:3, 3]
+    for i in range(6):
+        for end in world[i]:
+            assert line_distance(space[i, 0], space[i, 1], end) < 1e-5
+
+
+def test_joint_slider_changes_exactly_the_dependent_nodes(app, tab):
+    p = app.open(tab, "robot", robot="ur5")
+    set_theta(p, [0.3, -0.7, 1.1, 0.2, -0.4, 0.9])
+    before = snapshot(tab)
+    p.joint_sliders[2].value = 0.5  # the elbow: columns 4–6 of J_s move, columns 1–3 don't
+    got = changed(before, snapshot(tab))
+    c = lambda *parts: p.name("chain", *parts)  # noqa: E731
+    expected = {
+        c("links"),
+        c("revolute"),
+        c("ee"),
+        c("ellipsoid"),
+        c("screws", "lines"),
+        c("screws", "arrows"),
+        c("screws", "label3"),
+        c("screws", "label4"),
+        c("screws", "label5"),
+        p.name("twist_axis", "lines"),
+        p.name("twist_axis", "arrows"),
+        p.name("twist_axis", "label0"),
+        p.name("field", "arrows"),
+    }
+    assert got == expected
+
+
+def test_planar_3r_singular_at_home_and_ellipsoid(app, tab):
+    p = app.open(tab, "robot", robot="planar_3r")
+    assert "singular" in p.readout.content
+    theta = set_theta(p, [0.4, 0.9, -0.6])
+    assert "singular" not in p.readout.content
+    # tool velocity by hand: joint i at (Σ_{k<i} cos φ_k, Σ sin φ_k), ṗ_i = ẑ × (p − q_i)
+    phi = np.cumsum(theta)
+    pts = np.vstack([[0, 0], np.cumsum(np.c_[np.cos(phi), np.sin(phi)], axis=0)])
+    tool = pts[-1]
+    Jv = np.zeros((3, 3))
+    for i in range(3):
+        r = tool - pts[i]
+        Jv[:2, i] = [-r[1], r[0]]
+    ell = node(tab, p, "chain", "ellipsoid")
+    assert np.allclose(ell.position, [*tool, 0], atol=TOL)
+    radii = np.sort(np.asarray(ell.scale, dtype=float))[::-1] / p.chain.ellipsoid_scale
+    sv = np.linalg.svd(Jv, compute_uv=False)
+    assert np.allclose(radii[:2], sv[:2], atol=1e-4)
+
+
+def test_zero_rates_hide_the_twist_and_field(app, tab):
+    p = app.open(tab, "robot", robot="planar_3r")
+    for s in p.rate_sliders:
+        s.value = 0.0
+    assert not node(tab, p, "field").visible and not node(tab, p, "twist_axis").visible
+    assert "= 0" in p.readout.content
+    p.rate_sliders[0].value = 1.0
+    assert node(tab, p, "field").visible
+    # joint 1 at 1 rad/s about z through the origin: V_s = (0, 0, 1, 0, 0, 0), an axis through 0
+    a, b = np.asarray(node(tab, p, "twist_axis", "lines").points[0], dtype=float)
+    assert line_distance(a, b, np.zeros(3)) < TOL
+
+
+def test_prismatic_joint_robot(app, tab, tmp_path):
+    f = tmp_path / "rp.yaml"
+    f.write_text(
+        "name: RP\nframe: space\nhome: [[1,0,0,1],[0,1,0,0],[0,0,1,0],[0,0,0,1]]\njoints:\n"
+        "  - {name: turn, type: revolute, screw: [0,0,1,0,0,0], limits: [-3, 3]}\n"
+        "  - {name: slide, type: prismatic, screw: [0,0,0,1,0,0], limits: [0, 0.5]}\n"
+    )
+    p = app.open(tab, "robot", robot=sc.load_robot(str(f)))
+    assert p.joint_sliders[1].min == 0 and p.joint_sliders[1].max == 0.5
+    assert node(tab, p, "chain", "prismatic") is not None and node(tab, p, "chain", "revolute") is not None
+    p.joint_sliders[1].value = 0.4
+    ee = node(tab, p, "chain", "ee")
+    assert np.allclose(ee.position, [1.4, 0, 0], atol=TOL)
+    assert "h = ∞" in node(tab, p, "chain", "screws", "label1").text
+    arrows = np.asarray(node(tab, p, "chain", "screws", "arrows").points, dtype=float)
+    d = arrows[1, 1] - arrows[1, 0]
+    assert np.allclose(d / np.linalg.norm(d), [1, 0, 0], atol=TOL)
