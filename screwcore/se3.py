@@ -8,7 +8,7 @@ from __future__ import annotations
 import numpy as np
 
 from ._checks import as_array, as_transform
-from .so3 import _exp_so3, _log_so3, _series, _skew, rodrigues_coefficients
+from .so3 import _SMALL, _cross, _exp_so3, _log_so3, _matvec, _norm, _series, _skew, _unskew, rodrigues_coefficients
 
 
 def hat(V) -> np.ndarray:
@@ -23,19 +23,16 @@ def hat(V) -> np.ndarray:
 def vee(X) -> np.ndarray:
     """V = (ω, v) of a matrix [V] ∈ se(3) (the antisymmetric part of its rotation block is used)."""
     X = as_array(X, "X", (4, 4))
-    W = X[..., :3, :3]
-    w = 0.5 * np.stack([W[..., 2, 1] - W[..., 1, 2], W[..., 0, 2] - W[..., 2, 0], W[..., 1, 0] - W[..., 0, 1]], -1)
-    return np.concatenate([w, X[..., :3, 3]], axis=-1)
+    return np.concatenate([_unskew(X[..., :3, :3]), X[..., :3, 3]], axis=-1)
 
 
 def _exp_rp(V: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """(R, p) of exp([V]): R = exp([ω]), p = (I + B[ω] + C[ω]²) v."""
     w, v = V[..., :3], V[..., 3:]
-    theta = np.sqrt(np.einsum("...i,...i->...", w, w))
-    A, B, C, c = rodrigues_coefficients(theta)
+    A, B, C, c = rodrigues_coefficients(_norm(w))
     R = _exp_so3(w, A, B, c)
-    wxv = np.cross(w, v)
-    p = v + B[..., None] * wxv + C[..., None] * np.cross(w, wxv)
+    wxv = _cross(w, v)
+    p = v + B[..., None] * wxv + C[..., None] * _cross(w, wxv)
     return R, p
 
 
@@ -54,19 +51,18 @@ def exp_se3(V) -> np.ndarray:
     return _compose(*_exp_rp(V))
 
 
+_D_SERIES = (1 / 12, 1 / 720, 1 / 30240, 1 / 1209600)  # (1 - (θ/2)cot(θ/2))/θ²
+
+
 def _log_rp(R: np.ndarray, p: np.ndarray) -> np.ndarray:
     w, theta = _log_so3(R)
-    t2 = theta * theta
-    small = theta < 0.1
-    safe = np.where(small, 1.0, theta)
-    half = 0.5 * safe
-    D = np.where(
-        small,
-        _series(t2, (1 / 12, 1 / 720, 1 / 30240, 1 / 1209600)),
-        (1.0 - half * np.cos(half) / np.sin(half)) / (safe * safe),
-    )
-    wxp = np.cross(w, p)
-    v = p - 0.5 * wxp + D[..., None] * np.cross(w, wxp)
+    safe = np.maximum(theta, _SMALL)  # the closed form is replaced below 0.1
+    D = (1.0 - 0.5 * safe / np.tan(0.5 * safe)) / (safe * safe)
+    small = theta < _SMALL
+    if small.any():
+        D = np.where(small, _series(theta * theta, _D_SERIES), D)
+    wxp = _cross(w, p)
+    v = p - 0.5 * wxp + D[..., None] * _cross(w, wxp)
     return np.concatenate([w, v], axis=-1)
 
 
@@ -81,7 +77,7 @@ def inv_se3(T) -> np.ndarray:
     """T⁻¹ = [[Rᵀ, -Rᵀp], [0, 1]]."""
     T = as_transform(T, "T")
     Rt = np.swapaxes(T[..., :3, :3], -1, -2)
-    return _compose(Rt, -np.einsum("...ij,...j->...i", Rt, T[..., :3, 3]))
+    return _compose(Rt, -_matvec(Rt, T[..., :3, 3]))
 
 
 def _adjoint(R: np.ndarray, p: np.ndarray) -> np.ndarray:
@@ -111,9 +107,8 @@ def ad(V) -> np.ndarray:
 
 def _apply_adjoint(R: np.ndarray, p: np.ndarray, V: np.ndarray) -> np.ndarray:
     """Ad_(R,p) V = (Rω, p × Rω + Rv) without forming the 6×6 matrix."""
-    Rw = np.einsum("...ij,...j->...i", R, V[..., :3])
-    Rv = np.einsum("...ij,...j->...i", R, V[..., 3:])
-    return np.concatenate([Rw, np.cross(p, Rw) + Rv], axis=-1)
+    Rw = _matvec(R, V[..., :3])
+    return np.concatenate(np.broadcast_arrays(Rw, _cross(p, Rw) + _matvec(R, V[..., 3:])), axis=-1)
 
 
 def exp_se3_series(V, terms: int) -> np.ndarray:

@@ -1,4 +1,8 @@
-"""so(3) and SO(3): the skew map, Rodrigues' exponential and the matrix logarithm."""
+"""so(3) and SO(3): the skew map, Rodrigues' exponential and the matrix logarithm.
+
+The hot paths are written component by component (a cross product is six products, not a call to
+np.cross), which keeps small batches cheap and large ones free of temporaries of shape (..., 3, 3).
+"""
 
 from __future__ import annotations
 
@@ -8,6 +12,10 @@ from ._checks import as_array, check_rotation
 
 _SMALL = 0.1  # below this angle the Taylor series are used (truncation < 1e-17)
 _PI_NOISE = 1e-14  # |sinθ·n_k| below this is rounding noise: the rotation is by π exactly
+
+_A_SERIES = (1.0, -1 / 6, 1 / 120, -1 / 5040, 1 / 362880)  # sinθ/θ
+_B_SERIES = (0.5, -1 / 24, 1 / 720, -1 / 40320, 1 / 3628800)  # (1 - cosθ)/θ²
+_C_SERIES = (1 / 6, -1 / 120, 1 / 5040, -1 / 362880, 1 / 39916800)  # (θ - sinθ)/θ³
 
 
 def skew(w) -> np.ndarray:
@@ -31,77 +39,124 @@ def unskew(W) -> np.ndarray:
 
 
 def _unskew(W: np.ndarray) -> np.ndarray:
-    return 0.5 * np.stack(
-        [W[..., 2, 1] - W[..., 1, 2], W[..., 0, 2] - W[..., 2, 0], W[..., 1, 0] - W[..., 0, 1]], axis=-1
-    )
+    out = np.empty(W.shape[:-1])
+    out[..., 0] = 0.5 * (W[..., 2, 1] - W[..., 1, 2])
+    out[..., 1] = 0.5 * (W[..., 0, 2] - W[..., 2, 0])
+    out[..., 2] = 0.5 * (W[..., 1, 0] - W[..., 0, 1])
+    return out
+
+
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """a × b over the last axis (length 3), broadcasting."""
+    a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
+    b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
+    out = np.empty(np.broadcast_shapes(a.shape, b.shape))
+    out[..., 0] = a1 * b2 - a2 * b1
+    out[..., 1] = a2 * b0 - a0 * b2
+    out[..., 2] = a0 * b1 - a1 * b0
+    return out
+
+
+def _matvec(R: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """R v over the last axes: (..., 3, 3) times (..., 3), broadcasting."""
+    v0, v1, v2 = v[..., None, 0], v[..., None, 1], v[..., None, 2]
+    return R[..., 0] * v0 + R[..., 1] * v1 + R[..., 2] * v2
+
+
+def _norm(v: np.ndarray) -> np.ndarray:
+    return np.sqrt(v[..., 0] * v[..., 0] + v[..., 1] * v[..., 1] + v[..., 2] * v[..., 2])
 
 
 def _series(t2: np.ndarray, coeffs: tuple[float, ...]) -> np.ndarray:
+    """Σ coeffs[k] t2^k by Horner's rule."""
     out = np.full_like(t2, coeffs[-1])
     for c in coeffs[-2::-1]:
         out = out * t2 + c
     return out
 
 
+def _sin_versin(theta: np.ndarray):
+    """sinθ and 1 - cosθ from u = tan(θ/2): sinθ = 2u/(1 + u²), 1 - cosθ = u sinθ.
+
+    Accurate for every θ (no cancellation near 0) and one transcendental call instead of two."""
+    u = np.tan(0.5 * theta)
+    s = (u + u) / (1.0 + u * u)
+    return s, u * s
+
+
 def rodrigues_coefficients(theta: np.ndarray):
-    """A = sinθ/θ, B = (1 - cosθ)/θ², C = (θ - sinθ)/θ³ and cosθ, exact near θ = 0."""
-    t2 = theta * theta
+    """A = sinθ/θ, B = (1 - cosθ)/θ², C = (θ - sinθ)/θ³ and cosθ, exact near θ = 0 (Taylor series below 0.1)."""
+    theta = np.asarray(theta, dtype=np.float64)
+    if theta.ndim == 0:
+        return tuple(x.reshape(()) for x in rodrigues_coefficients(theta[None]))
+    s, vers = _sin_versin(theta)
+    safe = np.maximum(theta, _SMALL)  # the closed forms are replaced below 0.1
+    A, B, C = s / safe, vers / (safe * safe), (safe - s) / (safe * safe * safe)
     small = theta < _SMALL
-    safe = np.where(small, 1.0, theta)
-    s, c = np.sin(safe), np.cos(theta)
-    half = np.sin(0.5 * safe)
-    A = np.where(small, _series(t2, (1.0, -1 / 6, 1 / 120, -1 / 5040, 1 / 362880)), s / safe)
-    B = np.where(small, _series(t2, (0.5, -1 / 24, 1 / 720, -1 / 40320, 1 / 3628800)), 2 * half * half / (safe * safe))
-    C = np.where(
-        small, _series(t2, (1 / 6, -1 / 120, 1 / 5040, -1 / 362880, 1 / 39916800)), (safe - s) / (safe * safe * safe)
-    )
-    return A, B, C, c
+    if small.any():
+        t2 = theta[small] * theta[small]
+        A[small], B[small], C[small] = _series(t2, _A_SERIES), _series(t2, _B_SERIES), _series(t2, _C_SERIES)
+    return A, B, C, 1.0 - vers
 
 
 def _exp_so3(w: np.ndarray, A, B, c) -> np.ndarray:
     """R = cosθ I + A [w] + B w wᵀ  (equal to I + A[w] + B[w]²)."""
-    R = B[..., None, None] * w[..., :, None] * w[..., None, :]
-    Aw = A[..., None] * w
-    R[..., 0, 0] += c
-    R[..., 1, 1] += c
-    R[..., 2, 2] += c
-    R[..., 0, 1] -= Aw[..., 2]
-    R[..., 0, 2] += Aw[..., 1]
-    R[..., 1, 0] += Aw[..., 2]
-    R[..., 1, 2] -= Aw[..., 0]
-    R[..., 2, 0] -= Aw[..., 1]
-    R[..., 2, 1] += Aw[..., 0]
+    w0, w1, w2 = w[..., 0], w[..., 1], w[..., 2]
+    Bw0, Bw1, Bw2 = B * w0, B * w1, B * w2
+    Aw0, Aw1, Aw2 = A * w0, A * w1, A * w2
+    R = np.empty(w.shape + (3,))
+    R[..., 0, 0] = c + Bw0 * w0
+    R[..., 1, 1] = c + Bw1 * w1
+    R[..., 2, 2] = c + Bw2 * w2
+    R[..., 0, 1] = Bw0 * w1 - Aw2
+    R[..., 1, 0] = Bw0 * w1 + Aw2
+    R[..., 0, 2] = Bw0 * w2 + Aw1
+    R[..., 2, 0] = Bw0 * w2 - Aw1
+    R[..., 1, 2] = Bw1 * w2 - Aw0
+    R[..., 2, 1] = Bw1 * w2 + Aw0
     return R
 
 
 def exp_so3(w) -> np.ndarray:
     """R = exp([w]) = I + (sinθ/θ)[w] + ((1 - cosθ)/θ²)[w]², θ = |w| (Rodrigues)."""
     w = as_array(w, "w", (3,))
-    A, B, _, c = rodrigues_coefficients(np.linalg.norm(w, axis=-1))
+    A, B, _, c = rodrigues_coefficients(_norm(w))
     return _exp_so3(w, A, B, c)
 
 
 def _log_so3(R: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Return (w, θ) with exp([w]) = R, |w| = θ ∈ [0, π]."""
-    a = _unskew(R)  # sinθ · axis
-    sin_t = np.linalg.norm(a, axis=-1)
-    cos_t = 0.5 * (R[..., 0, 0] + R[..., 1, 1] + R[..., 2, 2] - 1.0)
+    """Return (w, θ) with exp([w]) = R, |w| = θ ∈ [0, π].
+
+    With a = unskew(R) = sinθ·n and cosθ = (tr R - 1)/2:
+    θ ≤ π/2: w = a θ/sinθ (θ/|a| is accurate down to θ = 0, where w = 0);
+    θ > π/2: Q = (R + Rᵀ)/2 - cosθ I = (1 - cosθ) n nᵀ, and n is the column k of Q with the largest
+    diagonal divided by sqrt(Q_kk (1 - cosθ)), its sign that of a_k (positive when a_k is rounding noise).
+    """
+    R00, R01, R02 = R[..., 0, 0], R[..., 0, 1], R[..., 0, 2]
+    R10, R11, R12 = R[..., 1, 0], R[..., 1, 1], R[..., 1, 2]
+    R20, R21, R22 = R[..., 2, 0], R[..., 2, 1], R[..., 2, 2]
+    a0, a1, a2 = 0.5 * (R21 - R12), 0.5 * (R02 - R20), 0.5 * (R10 - R01)
+    sin_t = np.sqrt(a0 * a0 + a1 * a1 + a2 * a2)
+    cos_t = 0.5 * (R00 + R11 + R22 - 1.0)
     theta = np.arctan2(sin_t, cos_t)
-    # θ ≤ π/2: w = a θ / sinθ, with θ/sinθ from its series near 0.
-    A = rodrigues_coefficients(theta)[0]
-    w_near = a / A[..., None]
-    # θ > π/2: (R + Rᵀ)/2 - cosθ I = (1 - cosθ) n nᵀ; take the column of the largest diagonal.
-    S = 0.5 * (R + np.swapaxes(R, -1, -2))
-    diag = np.stack([S[..., 0, 0], S[..., 1, 1], S[..., 2, 2]], axis=-1) - cos_t[..., None]
-    k = np.argmax(diag, axis=-1)
-    col = np.take_along_axis(S, k[..., None, None], axis=-1)[..., 0]
-    col = col - cos_t[..., None] * (np.arange(3) == k[..., None])
-    dk = np.take_along_axis(diag, k[..., None], axis=-1)[..., 0]
-    n = col / np.sqrt(np.maximum(dk * (1.0 - cos_t), 1e-300))[..., None]
-    # The sign of n_k comes from sinθ·n_k; when that is rounding noise (θ = π), n_k > 0 by convention.
-    ak = np.take_along_axis(a, k[..., None], axis=-1)[..., 0]
-    n = n * np.where(ak < -_PI_NOISE, -1.0, 1.0)[..., None]
-    w = np.where((cos_t < 0)[..., None], n * theta[..., None], w_near)
+    far = cos_t < 0
+    # near: the vector a scaled by θ/sinθ
+    x0, x1, x2 = a0, a1, a2
+    scale = theta / np.where(sin_t > 0, sin_t, 1.0)
+    if far.any():
+        d0, d1, d2 = R00 - cos_t, R11 - cos_t, R22 - cos_t
+        q01, q02, q12 = 0.5 * (R01 + R10), 0.5 * (R02 + R20), 0.5 * (R12 + R21)
+        k0 = (d0 >= d1) & (d0 >= d2)
+        k1 = ~k0 & (d1 >= d2)
+        dk = np.where(k0, d0, np.where(k1, d1, d2))
+        ak = np.where(k0, a0, np.where(k1, a1, a2))
+        sign = np.where(ak < -_PI_NOISE, -theta, theta)
+        x0 = np.where(far, np.where(k0, d0, np.where(k1, q01, q02)), a0)
+        x1 = np.where(far, np.where(k0, q01, np.where(k1, d1, q12)), a1)
+        x2 = np.where(far, np.where(k0, q02, np.where(k1, q12, d2)), a2)
+        scale = np.where(far, sign / np.sqrt(np.maximum(dk * (1.0 - cos_t), 1e-300)), scale)
+    w = np.empty(R.shape[:-1])
+    w[..., 0], w[..., 1], w[..., 2] = x0 * scale, x1 * scale, x2 * scale
     return w, theta
 
 

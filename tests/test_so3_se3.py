@@ -300,8 +300,8 @@ def test_bad_rotation_in_a_batch_is_caught():
         sc.log_so3(R)
 
 
-@given(rotations(), st.floats(-1, 1).map(lambda x: x * 5e-7))
+@given(rotations(), st.floats(-1, 1).map(lambda x: x * 4e-7))
 def test_rotations_within_tolerance_are_accepted(R, eps):
-    R2 = R + eps * np.eye(3)  # |RᵀR - I| ≈ 2|eps| < 1e-6
+    R2 = R + eps * np.eye(3)  # |RᵀR - I| ≤ 2|eps| + eps² < 1e-6
     w = sc.log_so3(R2)
     assert np.all(np.isfinite(w))
