@@ -110,7 +110,10 @@ class Page:
         self.client.add_notification(title=title, body=body, color=color, auto_close_seconds=8.0)
 
     def close(self) -> None:
-        with self.lock:
+        # Wait (briefly) for a running callback of this page; a callback that itself opens another page
+        # holds this lock, hence the timeout instead of a deadlock.
+        locked = self.lock.acquire(timeout=2.0)
+        try:
             if self.closed:
                 return
             self.closed = True
@@ -121,3 +124,6 @@ class Page:
                 except Exception:
                     log.debug("remove failed for %r", h, exc_info=True)
             self._owned.clear()
+        finally:
+            if locked:
+                self.lock.release()

@@ -47,6 +47,7 @@ class App:
         self.server = viser.ViserServer(host=host, port=port, verbose=verbose)
         self.pages: dict[int, Page] = {}
         self._nav: dict[int, Any] = {}
+        self._opening: dict[int, threading.Lock] = {}
         self._lock = threading.Lock()
         self.server.on_client_connect(self._on_connect)
         self.server.on_client_disconnect(self._on_disconnect)
@@ -78,6 +79,7 @@ class App:
         with self._lock:
             self.pages.pop(client.client_id, None)
             self._nav.pop(client.client_id, None)
+            self._opening.pop(client.client_id, None)
 
     def page(self, client: viser.ClientHandle | int) -> Page | None:
         """The page open in a tab."""
@@ -90,24 +92,30 @@ class App:
             raise ValueError(f"key: no page {key!r}")
         cid = client.client_id
         with self._lock:
-            old = self.pages.pop(cid, None)
-            nav = self._nav.pop(cid, None)
-        if old is not None:
-            old.close()
-        if nav is not None:
-            nav.remove()
-        with client.atomic():
-            if key != "home":
-                nav = client.gui.add_button("Home", icon=viser.Icon.HOME)
-                nav.on_click(guarded(client, lambda _: self.open(client, "home"), title="Could not go home"))
-            else:
-                nav = None
-            page = PAGES[key](client, self, **params)
-        with self._lock:
-            self.pages[cid] = page
+            opening = self._opening.setdefault(cid, threading.Lock())
+        with opening:  # one page change at a time per tab
+            old, nav = self.pages.get(cid), self._nav.pop(cid, None)
+            if old is not None:
+                old.close()
             if nav is not None:
-                self._nav[cid] = nav
-        return page
+                nav.remove()
+            with client.atomic():
+                if key != "home":
+                    nav = client.gui.add_button("Home", icon=viser.Icon.HOME)
+                    nav.on_click(guarded(client, lambda _: self.open(client, "home"), title="Could not go home"))
+                else:
+                    nav = None
+                try:
+                    page = PAGES[key](client, self, **params)
+                except Exception:
+                    if nav is not None:
+                        nav.remove()
+                    raise
+            with self._lock:
+                self.pages[cid] = page
+                if nav is not None:
+                    self._nav[cid] = nav
+            return page
 
     def stop(self) -> None:
         self.server.stop()
