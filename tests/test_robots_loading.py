@@ -328,7 +328,13 @@ def test_example_robots_lists_urdfs_with_meshes():
     assert {"ur5", "panda", "ur5_robot"} <= set(robots)
     assert all(p.suffix == ".urdf" and p.is_file() for p in robots.values())
     robot = sc.load_robot("example:ur5")
-    assert robot.warnings == [] and len(robot.meshes) == 7
+    assert len(robot.meshes) == 7  # the base and the six moving links
+    try:
+        import collada  # noqa: F401  (trimesh reads the UR5's .dae visuals through pycollada)
+    except ImportError:
+        assert all("drawn as its collision mesh" in w for w in robot.warnings)
+    else:
+        assert robot.warnings == []
 
 
 @needs_examples
