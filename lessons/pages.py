@@ -99,6 +99,24 @@ class ExerciseView:
         which.visible = True
 
 
+_open_lessons: dict[int, Lesson] = {}
+_watched_servers: set[int] = set()
+
+
+def _stop_on_disconnect(server, client_id: int, lesson: Lesson) -> None:
+    """Remember the tab's live lesson so its animation thread stops when the tab goes away."""
+    if id(server) not in _watched_servers:
+        _watched_servers.add(id(server))
+
+        def gone(client):
+            old = _open_lessons.pop(client.client_id, None)
+            if old is not None:
+                old.close()
+
+        server.on_client_disconnect(gone)
+    _open_lessons[client_id] = lesson
+
+
 @register_page
 class LessonPage(Page):
     """One lesson: navigation, progress, the text, the scene's controls and the exercises."""
@@ -133,8 +151,11 @@ class LessonPage(Page):
             with tabs.add_tab("Exercises"):
                 self.exercises = [ExerciseView(self, i, e) for i, e in enumerate(self.lesson_cls.exercises)]
         self.show_progress()
+        if app is not None and self.lesson.duration > 0:
+            _stop_on_disconnect(app.server, client.client_id, self.lesson)
         try:
-            client.camera.look_at, client.camera.position = self.lesson_cls.camera[1], self.lesson_cls.camera[0]
+            client.camera.position = self.lesson_cls.camera[0]  # (moves look_at along: set it after)
+            client.camera.look_at = self.lesson_cls.camera[1]
         except Exception:  # a test stand-in for a tab may have no camera
             pass
 
@@ -154,4 +175,6 @@ class LessonPage(Page):
     def close(self) -> None:
         if self.lesson is not None:
             self.lesson.close()
+            if _open_lessons.get(self.client.client_id) is self.lesson:
+                del _open_lessons[self.client.client_id]
         super().close()

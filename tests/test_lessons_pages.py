@@ -173,3 +173,16 @@ def test_cli_lists_and_exports(tmp_path, capsys):
     assert cli.main(["export", "pitch", "-o", str(target)]) == 0 and target.stat().st_size > 100_000
     assert cli.main(["export", "nope", "-o", str(target)]) == 2
     assert "no lesson" in capsys.readouterr().err
+
+
+def test_animation_thread_stops_when_the_tab_disconnects(app):
+    from lessons import pages
+
+    tab = Tab(app.server, 16)
+    page = app.open(tab, "lesson", id="chasles")
+    assert page.lesson._thread.is_alive()
+    assert pages._open_lessons[16] is page.lesson
+    for cb in list(app.server._client_disconnect_cb):  # what viser runs when the tab goes away
+        cb(tab)
+    page.lesson._thread.join(timeout=2)
+    assert not page.lesson._thread.is_alive()
