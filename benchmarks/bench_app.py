@@ -149,13 +149,13 @@ class Tab:
                 self.arrows.pop(m["name"], None)
 
     def shown_arrows(self) -> int:
-        """Arrows in visible nodes (a node is hidden if it or any parent is hidden)."""
+        """Arrows in the largest visible arrow node (the field; a node is hidden if it or a parent is)."""
 
         def shown(name: str) -> bool:
             parts = name.split("/")
             return all(self.visible.get("/".join(parts[:i]) or "/", True) for i in range(2, len(parts) + 1))
 
-        return sum(n for name, n in self.arrows.items() if shown(name))
+        return max((n for name, n in self.arrows.items() if shown(name)), default=0)
 
     def controls(self, kind: str, words: tuple[str, ...] = ()) -> list[dict]:
         items = sorted(

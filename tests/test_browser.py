@@ -1,0 +1,197 @@
+"""Real-browser tests: `screwlab` as a user starts it, in headless Chromium (Debian's, through Playwright).
+
+One browser serves the whole module (a browser check costs about a minute on a loaded 2-core machine).
+The robot test moves a joint slider with the keyboard; arrow keys on a slider are kept from viser's
+keyboard camera controls (see browser_util), so the picture can only change because the slider moved
+the robot. Screenshots go to docs/screenshots/, which the README shows.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import time
+
+import numpy as np
+import pytest
+from browser_util import (
+    CHROMIUM,
+    CHROMIUM_ARGS,
+    ROOT,
+    blank_reason,
+    changed_fraction,
+    new_page,
+    run_app,
+    serving,
+    wait_stable,
+)
+
+pytestmark = pytest.mark.browser
+
+SHOTS = ROOT / "docs" / "screenshots"
+MOVE = 0.1  # how far the key presses move the joint (rad or m)
+MAX_PRESSES = 12
+LOCAL = ("http://127.0.0.1:", "ws://127.0.0.1:", "data:", "blob:")
+
+SLIDERS_JS = """
+() => [...document.querySelectorAll('label[for]')].flatMap((label) => {
+  const root = document.getElementById(label.htmlFor);
+  const thumb = root && root.querySelector('[role="slider"]');
+  if (!thumb) return [];
+  const box = root.parentElement.querySelector('input');
+  return [{ uuid: label.htmlFor, label: label.textContent.trim(), now: Number(thumb.getAttribute('aria-valuenow')),
+            min: Number(thumb.getAttribute('aria-valuemin')), max: Number(thumb.getAttribute('aria-valuemax')),
+            shown: box ? box.value : null }];
+})
+"""
+
+
+@pytest.fixture(scope="module")
+def browser():
+    if not os.path.exists(CHROMIUM):
+        pytest.skip(f"no Chromium at {CHROMIUM} (.ci/run installs Debian's chromium)")
+    sync_api = pytest.importorskip("playwright.sync_api")
+    with sync_api.sync_playwright() as pw:
+        b = pw.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_ARGS, headless=True, timeout=120_000)
+        yield b
+        b.close()
+
+
+def sliders(page) -> dict[str, dict]:
+    return {s["label"]: s for s in page.evaluate(SLIDERS_JS)}
+
+
+def joint_slider(page) -> dict:
+    """The first joint-angle slider of the robot view (not a joint-rate or display slider)."""
+    found = list(sliders(page).values())
+    joints = [s for s in found if not re.search(r"rate|θ̇|dot|speed|scale|density|extent|size", s["label"], re.I)]
+    assert joints, f"no joint slider among {[s['label'] for s in found]}"
+    return joints[0]
+
+
+def wait_value(page, uuid: str, ok, timeout: float = 60) -> float:
+    """Poll a slider's aria-valuenow until ok(value); return it."""
+    deadline, value = time.monotonic() + timeout, None
+    while time.monotonic() < deadline:
+        value = page.evaluate(
+            "uuid => Number(document.querySelector(`[id='${uuid}'] [role='slider']`).getAttribute('aria-valuenow'))",
+            uuid,
+        )
+        if ok(value):
+            return value
+        time.sleep(0.2)
+    raise AssertionError(f"slider {uuid}: value {value} after {timeout:.0f} s")
+
+
+def close_notifications(page) -> None:
+    """Close toasts (e.g. "Software WebGL rendering detected") so the screenshots show the scene."""
+    for button in page.locator(".mantine-Notification-closeButton").all():
+        button.click()
+
+
+def test_robot_view_renders_and_follows_a_joint_slider(browser):
+    SHOTS.mkdir(parents=True, exist_ok=True)
+    timings = {}
+    t0 = time.monotonic()
+    with serving("robot", "ur5") as (url, proc):
+        page, watch = new_page(browser)
+        page.goto(url)
+        page.wait_for_selector('[role="slider"]', timeout=120_000)
+        before = wait_stable(page)
+        timings["first stable picture"] = time.monotonic() - t0
+        close_notifications(page)
+        page.screenshot(path=str(SHOTS / "robot_ur5.png"))
+        timings["screenshot"] = time.monotonic() - t0
+
+        joint = joint_slider(page)
+        thumb = page.locator(f'[id="{joint["uuid"]}"] [role="slider"]')
+        key, sign = ("ArrowRight", 1) if joint["now"] < 0.5 * (joint["min"] + joint["max"]) else ("ArrowLeft", -1)
+        thumb.focus()
+        page.keyboard.press(key)
+        wait_value(page, joint["uuid"], lambda v, v0=joint["now"]: v != v0)
+        step = abs(sliders(page)[joint["label"]]["now"] - joint["now"])
+        presses = int(np.clip(np.ceil(MOVE / step), 1, MAX_PRESSES))
+        for _ in range(presses - 1):
+            page.keyboard.press(key)
+        target = joint["now"] + sign * presses * step
+        wait_value(page, joint["uuid"], lambda v: abs(v - target) < 0.5 * step)
+        timings["slider moved"] = time.monotonic() - t0
+        moved = sliders(page)[joint["label"]]
+        assert float(moved["shown"]) == pytest.approx(target, abs=0.5 * step), (joint, moved)
+
+        after = wait_stable(page)
+        timings["after the slider"] = time.monotonic() - t0
+        page.screenshot(path=str(SHOTS / "robot_ur5_moved.png"))
+        change = changed_fraction(before, after)
+        assert change > 0.002, (
+            f"moving {joint['label']!r} {joint['now']} -> {moved['now']} changed {change:.4%} of the view"
+        )
+
+        assert proc.poll() is None, "the app stopped"
+        assert not watch.errors, watch.errors
+        assert not watch.outside(LOCAL), f"requests outside 127.0.0.1: {watch.outside(LOCAL)}"
+        assert any(u.startswith("ws://127.0.0.1:") for u in watch.requests), watch.requests
+        page.context.close()
+    print("browser timings (s):", {k: round(v, 1) for k, v in timings.items()})
+
+
+def lesson_ids() -> list[str]:
+    """Lesson ids from `screwlab lessons`; skips while that subcommand does not exist yet."""
+    try:
+        from app.cli import build_parser
+
+        build_parser().parse_args(["lessons"])
+    except (ImportError, SystemExit):
+        pytest.skip("`screwlab lessons` does not exist yet (lessons not built)")
+    out = run_app("lessons")
+    assert out.returncode == 0, out.stderr
+    rows = [line.split() for line in out.stdout.splitlines() if line.strip()]
+    ids = [r[1] if r[0].isdigit() and len(r) > 1 else r[0] for r in rows]  # "  2  twists  Twists" -> twists
+    if not ids:
+        pytest.skip("`screwlab lessons` lists no lesson yet")
+    return ids
+
+
+def pick_lesson(ids: list[str]) -> str:
+    return next((i for i in ids if "twist" in i), ids[0])
+
+
+def test_lesson_page_shows_rendered_math(browser):
+    lesson = pick_lesson(lesson_ids())
+    with serving("lesson", lesson) as (url, proc):
+        page, watch = new_page(browser)
+        page.goto(url)
+        page.wait_for_selector("math", state="attached", timeout=120_000)
+        boxes = page.eval_on_selector_all(
+            "math",
+            "els => els.map(e => { const r = e.getBoundingClientRect(); return [r.width, r.height]; })",
+        )
+        rendered = [b for b in boxes if b[0] > 1 and b[1] > 1]
+        assert rendered, f"{len(boxes)} <math> elements in lesson {lesson!r}, none with a size"
+        close_notifications(page)
+        page.screenshot(path=str(SHOTS / f"lesson_{lesson}.png"))
+        assert not watch.errors, watch.errors
+        assert not watch.outside(LOCAL), watch.outside(LOCAL)
+        page.context.close()
+
+
+def test_exported_lesson_renders_from_file(browser, tmp_path):
+    lesson = pick_lesson(lesson_ids())
+    try:
+        from app.cli import build_parser
+
+        build_parser().parse_args(["export", lesson, "-o", "x.html"])
+    except (ImportError, SystemExit):
+        pytest.skip("`screwlab export` does not exist yet")
+    target = tmp_path / f"{lesson}.html"
+    out = run_app("export", lesson, "-o", str(target))
+    assert out.returncode == 0, out.stderr
+    assert target.stat().st_size > 10_000
+    page, watch = new_page(browser)
+    page.goto(target.as_uri())
+    img = wait_stable(page)
+    assert blank_reason(img) is None
+    assert not watch.errors, watch.errors
+    outside = watch.outside(("file://", "data:", "blob:"))
+    assert not outside, f"the exported page requested {outside}"
+    page.context.close()
