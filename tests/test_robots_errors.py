@@ -6,6 +6,8 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import screwcore as sc
 from app.cli import main
@@ -42,6 +44,10 @@ BAD_URDF = {
             '<axis xyz="0 0 1"/><limit lower="low" upper="1" effort="1" velocity="1"/></joint>'
         ),
         ["joint 'j1'", 'lower="low"'],
+    ),
+    "nan_limit": (
+        urdf(ARM + f'{J1}<axis xyz="0 0 1"/><limit lower="nan" upper="1" effort="1" velocity="1"/></joint>'),
+        ["joint 'j1'", 'lower="nan"'],
     ),
     "short_axis": (
         urdf(ARM + f'{J1}<axis xyz="0 1"/>{LINK}</joint>'),
@@ -110,6 +116,10 @@ BAD_MAPPINGS = {
     "dh_unknown_key.yaml": ("dh: {convention: standard, joints: [{a: 1, alpah: 0.5}]}\n", ["dh.joints[0]", "'alpah'"]),
     "dh_type.yaml": ("dh: {convention: modified, joints: [{a: 1, type: screw}]}\n", ["dh.joints[0].type", "'screw'"]),
     "dh_no_joints.yaml": ("dh: {convention: modified}\n", ["dh.joints"]),
+    "huge.yaml": (
+        HOME + "joints: [{screw: [0, 0, 1, 0, 0, 1" + "0" * 400 + "]}]\n",
+        ["joints[0].screw[5]", "too large"],
+    ),
     "robot.txt": ("hello", ["unknown robot file type '.txt'"]),
 }
 
@@ -234,3 +244,39 @@ def test_check_example_without_package(capsys, monkeypatch):
     monkeypatch.setattr(example_data, "example_data_dir", lambda: None)
     code, out, err = run_check(capsys, "example:ur5")
     assert code == 2 and "pip install example-robot-data" in err
+
+
+SOURCES = {
+    ".urdf": (DATA / "prismatic.urdf").read_text(),
+    ".yaml": (Path(__file__).parents[1] / "assets" / "robots" / "scara_cobra600.yaml").read_text(),
+    ".json": '{"home": [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]], '
+    '"joints": [{"screw": [0,0,1,0,0,0], "limits": [-1,1]}]}',
+}
+edit = st.tuples(
+    st.floats(0, 1, exclude_max=True),
+    st.sampled_from(["delete", "replace", "insert"]),
+    st.sampled_from(list(' <>/="0.-e1x:,[]{}\n')),
+)
+
+
+@settings(max_examples=150)
+@given(suffix=st.sampled_from(sorted(SOURCES)), edits=st.lists(edit, min_size=1, max_size=4))
+def test_corrupted_files_give_robot_file_errors_only(tmp_path_factory, suffix, edits):
+    """Random edits of good files either still load (and lint) or raise RobotFileError: nothing else."""
+    text = list(SOURCES[suffix])
+    for where, op, ch in edits:
+        i = int(where * len(text))
+        if op == "delete":
+            del text[i]
+        elif op == "replace":
+            text[i] = ch
+        else:
+            text.insert(i, ch)
+    path = tmp_path_factory.mktemp("fuzz") / f"robot{suffix}"
+    path.write_text("".join(text))
+    try:
+        robot = sc.load_robot(path, meshes=False)
+    except sc.RobotFileError as exc:
+        assert "\n" not in str(exc) and path.name in str(exc)
+    else:
+        sc.robots.lint(robot)

@@ -96,7 +96,10 @@ def numbers(value, path: Path, where: str, shape: tuple[int, ...]) -> np.ndarray
             raise RobotFileError(f"{path}: {loc}: expected a number, got {x!r}")
         if isinstance(x, (list, tuple)):
             return [walk(e, f"{loc}[{i}]") for i, e in enumerate(x)]
-        return float(x)
+        try:
+            return float(x)
+        except OverflowError:
+            raise RobotFileError(f"{path}: {loc}: number too large for a float") from None
 
     try:
         arr = np.asarray(walk(value, where), dtype=np.float64)

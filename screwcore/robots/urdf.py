@@ -165,6 +165,8 @@ class Parser:
                 try:
                     value = float(text)
                 except ValueError:
+                    value = np.nan
+                if np.isnan(value):
                     self.fail(lim, f'{owner} <limit {attr}="{text}">: expected a number')
                 if attr == "lower":
                     lo = value
