@@ -186,11 +186,13 @@ class Client:
         return t
 
     async def drain(self, quiet: float = QUIET_S, timeout: float = UPDATE_TIMEOUT_S) -> list[tuple[float, int, float]]:
-        """Receive until the server has been quiet for `quiet` s: [(received at, bytes, server stamp)]."""
+        """Wait up to `timeout` s for a first frame, then receive until the server has been quiet for `quiet` s.
+
+        Returns [(received at, bytes, server stamp)] per frame."""
         frames, deadline = [], time.perf_counter() + timeout
-        while time.perf_counter() < deadline:
+        while (left := deadline - time.perf_counter()) > 0:
             try:
-                frame = await asyncio.wait_for(self.ws.recv(), quiet)
+                frame = await asyncio.wait_for(self.ws.recv(), min(left, quiet) if frames else left)
             except TimeoutError:
                 break
             received = time.perf_counter()
@@ -220,7 +222,11 @@ async def drive(port: int, updates: int = UPDATES) -> dict:
     async with websockets.connect(url, subprotocols=[f"viser-v{viser.__version__}"], max_size=None) as ws:
         c = Client(ws)
         await c.send(CAMERA)
-        await c.drain(quiet=1.5, timeout=60)
+        deadline = time.perf_counter() + START_TIMEOUT_S
+        while time.perf_counter() < deadline:  # until the page has built its panel
+            await c.drain(quiet=1.0, timeout=START_TIMEOUT_S)
+            if c.tab.controls("GuiCheckboxMessage", FIELD_WORDS) and c.tab.controls("GuiSliderMessage"):
+                break
         boxes = c.tab.controls("GuiCheckboxMessage", FIELD_WORDS)
         if not boxes:
             raise RuntimeError("the robot view has no checkbox whose label mentions the velocity field")
@@ -291,7 +297,8 @@ def table():
         ["KB sent per update, max", float(np.max(b)), f"<= {TARGETS['kb']}", ok(np.max(b), 40.0)],
         ["frames per update, median", float(np.median(r["frames"])), "", ""],
     ]
-    title = f"UR5 robot view over the websocket: {n} updates of slider {r['joint']!r}, field on"
+    load = ", ".join(f"{x:.1f}" for x in os.getloadavg())
+    title = f"UR5 robot view over the websocket: {n} updates of slider {r['joint']!r}, field on (load {load})"
     return title, ["quantity", "measured", "target", "met"], rows
 
 
