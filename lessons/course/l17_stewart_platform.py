@@ -1,0 +1,326 @@
+"""Lesson 17: parallel mechanisms — the Stewart platform's legs as zero-pitch wrenches, and its singularities."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+import screwcore as sc
+from app.primitives import FrameView, ScrewAxesView, ScrewAxisView, WrenchView
+from lessons import params as rp
+from lessons import views
+from lessons.exercise import Exercise
+from lessons.latexfmt import WRENCH, num, vec
+from lessons.lesson import Lesson
+
+DESIGN = sc.stewart_platform()
+NEAR_SINGULAR = 0.02  # a platform twist counts as "nearly free" when σ_min < 2 % of σ_max
+SINGULAR_CONDITION = 1e9
+FORCE_SCALE = 0.004  # m per N for the leg-force arrows
+MAX_ARROW = 1.5  # m: longer force arrows are clipped (the forces themselves are shown in the readout)
+
+# Integer directions with integer lengths: leg vectors students can normalise by hand.
+PYTHAGOREAN = ((0, 0, 2), (1, 2, 2), (2, 1, 2), (2, 2, 1), (0, 3, 4), (3, 0, 4), (2, 3, 6), (3, 2, 6), (2, 6, 3))
+
+
+def _leg_vector(rng) -> np.ndarray:
+    d = np.array(PYTHAGOREAN[rng.integers(len(PYTHAGOREAN))], dtype=float)
+    d[:2] *= rng.choice([-1.0, 1.0], 2)
+    return d
+
+
+def _one_leg(b, p):
+    """Six copies of one leg (base point b, platform point p): screwcore's Stewart functions take six legs."""
+    return np.tile(b, (6, 1)), np.tile(p, (6, 1))
+
+
+def _pose(t, yaw_deg) -> np.ndarray:
+    T = np.eye(4)
+    T[:3, :3] = sc.exp_so3(np.array([0.0, 0.0, math.radians(yaw_deg)]))
+    T[:3, 3] = t
+    return T
+
+
+class LegLength(Exercise):
+    key = "leg-length"
+    title = "Inverse kinematics of one leg"
+
+    def params(self, rng):
+        p = rp.integers(rng, -1, 1)
+        p[2] = 0.0
+        d = _leg_vector(rng)  # the leg vector P - b, of integer length
+        t = np.array([*rp.integers(rng, -1, 1, 2), d[2]])  # so that b lies on the base plane z = 0
+        yaw = rp.choice(rng, [0.0, 90.0, 180.0, -90.0])
+        P = _pose(t, yaw)[:3, :3] @ p + t
+        return {"p": p, "t": t, "yaw": yaw, "b": np.round(P - d, 12) + 0.0}
+
+    def prompt(self, p):
+        return (
+            f"A leg joins the base point $b = {vec(p['b'])}$ to the platform point $p = {vec(p['p'])}$ (platform "
+            f"frame). The platform is turned by {num(p['yaw'])}° about the vertical $z$ axis and its origin is at "
+            f"$t = {vec(p['t'])}$. How long (m) is the leg?"
+        )
+
+    def answer(self, p):
+        return np.float64(sc.leg_lengths(*_one_leg(p["b"], p["p"]), _pose(p["t"], p["yaw"]))[0])
+
+    def hint(self, p):
+        return r"The platform point sits at $P = Rp + t$ in the base frame; the leg length is $l = |P - b|$."
+
+    def solution(self, p):
+        P = _pose(p["t"], p["yaw"])[:3, :3] @ p["p"] + p["t"]
+        return f"$P = Rp + t = {vec(P)}$, $P - b = {vec(P - p['b'])}$, so $l = {num(self.answer(p))}$ m."
+
+
+class LegWrench(Exercise):
+    key = "leg-wrench"
+    title = "A leg as a zero-pitch wrench"
+    labels = WRENCH
+
+    def params(self, rng):
+        b = rp.integers(rng, -2, 2)
+        b[2] = 0.0
+        return {"b": b, "P": b + np.abs(_leg_vector(rng)) * [rng.choice([-1, 1]), rng.choice([-1, 1]), 1]}
+
+    def prompt(self, p):
+        return (
+            f"A Stewart-platform leg runs from $b = {vec(p['b'])}$ on the base to $P = {vec(p['P'])}$ on the "
+            "platform (both in the base frame). Find the unit wrench $\\$ = (m, f)$ it applies to the platform when "
+            "it pushes with 1 N (moments about the base origin)."
+        )
+
+    def answer(self, p):
+        return sc.stewart_legs(*_one_leg(p["b"], p["P"]), np.eye(4)).wrenches[0]
+
+    def hint(self, p):
+        return (
+            r"The leg can only push along its own line, with unit direction $u = (P - b)/|P - b|$; a force along "
+            r"a line through $b$ has moment $b\times u$ about the origin: $\$ = (b\times u,\ u)$."
+        )
+
+    def solution(self, p):
+        d = p["P"] - p["b"]
+        u = d / np.linalg.norm(d)
+        return (
+            f"$u = {vec(d)}/{num(np.linalg.norm(d))} = {vec(u)}$ and $b\\times u = {vec(np.cross(p['b'], u))}$, "
+            f"so $\\$ = {vec(self.answer(p))}$ (pitch $0$: $m\\cdot f = 0$)."
+        )
+
+
+class LegRate(Exercise):
+    key = "leg-rate"
+    title = "How fast a leg extends"
+
+    def params(self, rng):
+        b = rp.integers(rng, -2, 2)
+        b[2] = 0.0
+        P = b + np.abs(_leg_vector(rng)) * [rng.choice([-1, 1]), rng.choice([-1, 1]), 1]
+        return {"b": b, "P": P, "V": rp.integers(rng, -2, 2, 6, nonzero=True)}
+
+    def prompt(self, p):
+        return (
+            f"A leg runs from $b = {vec(p['b'])}$ to the platform point now at $P = {vec(p['P'])}$. The platform "
+            f"moves with the spatial twist $V = {vec(p['V'])}$. At what rate $\\dot l$ (m/s) does the leg extend?"
+        )
+
+    def answer(self, p):
+        L = sc.line_matrix(*_one_leg(p["b"], p["P"]), np.eye(4))
+        return np.float64((L.T @ p["V"])[0])
+
+    def hint(self, p):
+        return (
+            r"$\dot l = u\cdot v_P$ with $v_P = v + \omega\times P$; equivalently $\dot l = \$\circ V = "
+            r"(b\times u)\cdot\omega + u\cdot v$, the reciprocal product of the leg's unit wrench with the twist."
+        )
+
+    def solution(self, p):
+        d = p["P"] - p["b"]
+        u = d / np.linalg.norm(d)
+        vP = sc.point_velocity(p["V"], p["P"])
+        return f"$u = {vec(u)}$, $v_P = {vec(vP)}$, so $\\dot l = u\\cdot v_P = {num(self.answer(p))}$ m/s."
+
+
+LEG_TYPES = {"UPS": (2, 1, 3), "SPS": (3, 1, 3), "RPS": (1, 1, 3), "PUS": (1, 2, 3), "RRS": (1, 1, 3)}
+PLANAR_LEGS = {"RRR": (1, 1, 1), "RPR": (1, 1, 1), "PRR": (1, 1, 1)}
+
+
+class Mobility(Exercise):
+    key = "mobility"
+    title = "Counting freedoms"
+
+    def params(self, rng):
+        spatial = bool(rng.random() < 0.7)
+        types = LEG_TYPES if spatial else PLANAR_LEGS
+        name = list(types)[rng.integers(len(types))]
+        return {"spatial": spatial, "leg": name, "k": int(rng.choice([2, 3, 4, 6] if spatial else [2, 3]))}
+
+    def count(self, p):
+        freedoms = (LEG_TYPES if p["spatial"] else PLANAR_LEGS)[p["leg"]]
+        return 2 + 2 * p["k"], 3 * p["k"], list(freedoms) * p["k"]
+
+    def prompt(self, p):
+        where = "in space" if p["spatial"] else "in the plane"
+        return (
+            f"A platform is carried above the ground {where} by {p['k']} identical {p['leg']} legs (each leg: "
+            "three joints in that order from the ground, two moving links between them). What mobility $M$ does "
+            "the Grübler–Kutzbach formula give?"
+        )
+
+    def answer(self, p):
+        n, _, freedoms = self.count(p)
+        return np.float64(sc.mobility(n, freedoms, spatial=p["spatial"]))
+
+    def hint(self, p):
+        lam = 6 if p["spatial"] else 3
+        return (
+            f"$M = \\lambda(N - 1 - J) + \\sum f_i$ with $\\lambda = {lam}$; $N$ counts every link including the "
+            "ground and the platform, $J$ the joints. R and P have 1 freedom, U 2, S 3."
+        )
+
+    def solution(self, p):
+        n, j, freedoms = self.count(p)
+        lam = 6 if p["spatial"] else 3
+        return (
+            f"$N = 2 + 2\\cdot{p['k']} = {n}$, $J = 3\\cdot{p['k']} = {j}$, $\\sum f_i = {sum(freedoms)}$: "
+            f"$M = {lam}({n} - 1 - {j}) + {sum(freedoms)} = {num(self.answer(p))}$."
+        )
+
+
+class StewartPlatform(Lesson):
+    id = "stewart-platform"
+    number = 17
+    title = "Parallel mechanisms: the Stewart platform"
+    summary = "Six legs, six zero-pitch wrenches: statics by one 6×6 matrix, and what happens when it turns singular."
+    exercises = (LegLength(), LegWrench(), LegRate(), Mobility())
+    camera = ((2.8, -3.4, 2.4), (0.0, 0.0, 0.6))
+    text = r"""
+A **Stewart–Gough platform** carries a moving platform on six legs. Each leg has a universal
+joint at the base, a prismatic actuator and a spherical joint at the platform (U-P-S). Neither
+end joint can pass a moment, so leg $i$ can only push or pull along its own line: it applies the
+**zero-pitch wrench** $f_i\,\$_i$, where
+
+$$\$_i = (b_i\times u_i,\ u_i), \qquad u_i = \frac{P_i - b_i}{l_i},$$
+
+$b_i$ is the base point, $P_i = R p_i + t$ the platform point in the base frame and $l_i$ the
+leg length (inverse kinematics is just this distance). The six unit wrenches are the columns
+of the **line matrix** $L = [\,\$_1 \cdots \$_6\,]$:
+
+$$F = L f \quad\text{(statics)}, \qquad \dot l = L^{\mathsf T} V \quad\text{(kinematics)}.$$
+
+The second line is reciprocity at work: a leg extends at
+$\dot l_i = \$_i\circ V = (b_i\times u_i)\cdot\omega + u_i\cdot v$, the power its unit force
+would deliver on the platform twist $V$. A serial arm has twists as the columns of its
+Jacobian; a parallel platform has wrenches as the columns of its line matrix.
+
+**Example.** At the demo design's home pose (base radius 1 m, platform radius 0.6 m, height 1 m)
+all legs have length $1.2003$ m and vertical component $u_z = 1/1.2003$. Holding a weight of 100 N at
+the platform centre, the six legs share the load equally: $6 f u_z = 100$, so $f = 20.005$ N each.
+
+**Singularities.** When the six leg lines become linearly dependent, $\det L = 0$. Then
+some twist $V \ne 0$ is reciprocal to every leg, $L^{\mathsf T}V = 0$: the platform can move
+(infinitesimally) with all legs locked. And some wrenches can no longer be balanced by any leg
+forces; near the singularity the forces needed grow like $1/\sigma_{\min}(L)$. The demo design is
+singular whenever the platform is turned by $\pm 90°$ about the vertical axis: there the free
+twist is a screw about the vertical axis through the centre, of pitch
+$\mp r_b r_p\cos\beta/z$ ($\beta = 40°$ here, $z$ the height).
+
+**Mobility.** The Grübler–Kutzbach count $M = 6(N - 1 - J) + \sum f_i$ gives, for $N = 14$ links
+(ground, platform, two per leg), $J = 18$ joints and $\sum f_i = 6(2 + 1 + 3) = 36$:
+$M = 6(14 - 1 - 18) + 36 = 6$. With S-P-S legs it gives 12, six of them idle spins of the legs
+about their own lines.
+
+**In the scene:** the legs are coloured by their force (blue pushes, red pulls), with arrows at
+the platform; the load (weight and side force at the platform centre) is drawn in red. Turn the
+*yaw* towards $90°$: the determinant falls, the condition number and the leg forces explode, and
+within 2 % of singular the nearly free twist appears as a screw axis. Tick *leg lines* to see the
+six wrench axes extended through space.
+"""
+
+    def build(self):
+        self.x = self.slider("platform x (m)", -0.4, 0.4, 0.02, 0.0)
+        self.y = self.slider("platform y (m)", -0.4, 0.4, 0.02, 0.0)
+        self.z = self.slider("platform height z (m)", 0.6, 1.6, 0.02, 1.0)
+        self.roll = self.slider("roll about x (°)", -30.0, 30.0, 1.0, 0.0)
+        self.pitch = self.slider("pitch about y (°)", -30.0, 30.0, 1.0, 0.0)
+        self.yaw = self.slider("yaw about z (°)", -120.0, 120.0, 1.0, 0.0)
+        self.weight = self.slider("load: weight (N)", 0.0, 200.0, 5.0, 100.0)
+        self.side = self.slider("load: side force along x (N)", -100.0, 100.0, 5.0, 0.0)
+        self.lines = self.checkbox("leg lines", False, hint="the six zero-pitch wrench axes, extended")
+        self.values = self.readout()
+        self.base = views.Polyline(self.scene, self.name("base"), views.GREY, thickness=4.0)
+        self.base.update(np.concatenate([DESIGN.base_points, DESIGN.base_points[:1]]))
+        self.platform = views.Polyline(self.scene, self.name("platform"), views.BLACK, thickness=4.0)
+        self.frame = FrameView(self.scene, self.name("platform-frame"), "platform", axes_length=0.3)
+        self.legs = self.scene.add_line_segments(
+            self.name("legs"), np.zeros((6, 2, 3)), np.zeros((6, 2, 3), np.uint8), thickness=0.03
+        )
+        self.forces = views.Arrows(self.scene, self.name("leg-forces"), views.PURPLE, 0.012, 0.035, 0.07)
+        self.load = WrenchView(self.scene, self.name("load"), scale=0.005, line_length=1.5)
+        self.leg_axes = ScrewAxesView(
+            self.scene,
+            self.name("leg-lines"),
+            6,
+            length=5.0,
+            arrow_length=0.3,
+            units=("N", "N·m", "m"),
+            magnitude_names=("|f|", "|m|"),
+            labels=False,
+        )
+        self.free = ScrewAxisView(self.scene, self.name("free-twist"), name="nearly free twist", length=3.0)
+
+    def pose(self) -> np.ndarray:
+        w = np.radians([self.roll.value, self.pitch.value, self.yaw.value])
+        T = np.eye(4)
+        T[:3, :3] = (
+            sc.exp_so3(np.array([0.0, 0.0, w[2]]))
+            @ sc.exp_so3(np.array([0.0, w[1], 0.0]))
+            @ sc.exp_so3(np.array([w[0], 0.0, 0.0]))
+        )
+        T[:3, 3] = (self.x.value, self.y.value, self.z.value)
+        return T
+
+    def update(self):
+        T = self.pose()
+        b, p = DESIGN.base_points, DESIGN.platform_points
+        legs = sc.stewart_legs(b, p, T)
+        measure = sc.singularity_measure(b, p, T)
+        centre = T[:3, 3]
+        load_force = np.array([self.side.value, 0.0, -self.weight.value])
+        load = sc.wrench_from_force(load_force, centre)
+        self.load.visible = bool(np.any(load_force))
+        if np.any(load_force):
+            self.load.update(load, centre, load_force)
+        singular = measure.condition > SINGULAR_CONDITION
+        f = np.zeros(6) if singular else sc.actuator_forces(b, p, T, -load)
+        self.frame.update(T)
+        self.platform.update(np.concatenate([legs.end, legs.end[:1]]))
+        self.legs.points = np.stack([legs.start, legs.end], axis=1)
+        push, pull = np.array(views.BLUE), np.array(views.RED)
+        colors = np.where((f >= 0)[:, None], push, pull) if not singular else np.tile(views.BLACK, (6, 1))
+        self.legs.colors = np.repeat(colors[:, None, :], 2, axis=1).astype(np.uint8)
+        arrows = FORCE_SCALE * f[:, None] * legs.directions
+        long = np.linalg.norm(arrows, axis=-1, keepdims=True)
+        arrows = np.where(long > MAX_ARROW, arrows * MAX_ARROW / np.maximum(long, 1e-12), arrows)
+        self.forces.update(legs.end, arrows, visible=not singular)
+        self.leg_axes.visible = self.lines.value
+        self.leg_axes.update(sc.screw_axis(sc.wrench_to_twist(legs.wrenches)), anchors=legs.start)
+        free = sc.reciprocal_twists(legs.wrenches, tol=NEAR_SINGULAR)
+        self.free.visible = len(free) > 0
+        if len(free):
+            self.free.update(sc.screw_axis(free[0]), anchor=centre)
+        m = sc.mobility(14, [2, 1, 3] * 6)
+        forces = (
+            "the pose is singular: no leg forces balance the load" if singular else f"leg forces $f = {vec(f, 1)}$ N"
+        )
+        self.show(
+            self.values,
+            f"leg lengths $l = {vec(legs.lengths, 3)}$ m  \n{forces}  \n"
+            f"$\\det L = {num(measure.determinant, 4)}$, condition number ${num(measure.condition, 1)}$  \n"
+            + (
+                f"nearly free twist: pitch ${num(sc.pitch(free[0]), 3)}$ m/rad  \n"
+                if len(free)
+                else "no twist is nearly reciprocal to all six legs  \n"
+            )
+            + f"Grübler–Kutzbach mobility (U-P-S legs): $M = {m}$",
+        )
