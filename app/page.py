@@ -87,6 +87,10 @@ class Page:
         self.root = self.scene.add_frame(self.root_name, show_axes=False)
         self.panel = self.gui.add_folder(self.title or self.key or "Page")
 
+    def camera(self) -> tuple[tuple[float, float, float], tuple[float, float, float]] | None:
+        """(position, look_at) for the tab's camera when the page opens; None leaves the camera alone."""
+        return None
+
     def name(self, *parts: str) -> str:
         """A scene-node name below this page's root."""
         return "/".join((self.root_name, *parts))

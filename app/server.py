@@ -111,11 +111,23 @@ class App:
                     if nav is not None:
                         nav.remove()
                     raise
+            self._aim(client, page)
             with self._lock:
                 self.pages[cid] = page
                 if nav is not None:
                     self._nav[cid] = nav
             return page
+
+    @staticmethod
+    def _aim(client: viser.ClientHandle, page: Page) -> None:
+        view = page.camera()
+        if view is None:
+            return
+        try:
+            client.camera.position = view[0]
+            client.camera.look_at = view[1]
+        except Exception:  # a tab that has not reported its camera yet keeps viser's default
+            log.debug("could not aim the camera", exc_info=True)
 
     def stop(self) -> None:
         self.server.stop()

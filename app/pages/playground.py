@@ -86,6 +86,9 @@ class TwistPlayground(Page):
             self.update_screw()
             self.update_layers()
 
+    def camera(self):
+        return (4.5, -4.5, 3.5), (0.0, 0.0, 0.0)
+
     # -- computing (raises ValueError on bad input, draws nothing) --------------------------------------
     def twist(self) -> np.ndarray:
         h = math.inf if self.infinite.value else float(self.pitch.value)

@@ -70,6 +70,11 @@ class RobotView(Page):
             self.update()
             self.update_layers()
 
+    def camera(self):
+        centre = self.robot.link_frames[:, :3, 3].mean(axis=0)
+        eye = centre + self.size * np.array([1.2, -1.9, 1.1])
+        return tuple(eye), tuple(centre)
+
     # -- building --------------------------------------------------------------------------------------
     def build_gui(self, theta0, rates0, field_density: int) -> None:
         gui, robot = self.gui, self.robot

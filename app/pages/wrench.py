@@ -59,6 +59,9 @@ class WrenchPlayground(Page):
         with self.lock:
             self.update()
 
+    def camera(self):
+        return (3.5, -4.0, 3.0), (0.5, 0.0, 0.5)
+
     def compute(self):
         F = sc.wrench_from_force(self.force.value, self.point.value, self.couple.value)
         self.wrench_view.compute(F, self.point.value, self.force.value, self.couple.value)

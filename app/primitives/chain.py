@@ -133,6 +133,7 @@ class ChainView:
             length=axis_length,
             arrow_length=0.25 * size,
             thickness=0.3 * self.radius,
+            show_magnitude=False,
         )
         self.ee = FrameView(scene, f"{prefix}/ee", "end-effector", axes_length=0.2 * size)
         self.body_screws = ScrewAxesView(
@@ -143,6 +144,7 @@ class ChainView:
             length=axis_length,
             arrow_length=0.25 * size,
             thickness=0.3 * self.radius,
+            show_magnitude=False,
             visible=False,
         )
         self.ellipsoid = scene.add_icosphere(

@@ -33,6 +33,7 @@ class ScrewAxesView:
         units: tuple[str, str, str] = ("rad/s", "m/s", "m/rad"),
         magnitude_names: tuple[str, str] = ("|ω|", "|v|"),
         labels: bool = True,
+        show_magnitude: bool = True,
         visible: bool = True,
     ):
         self.scene = scene
@@ -42,6 +43,7 @@ class ScrewAxesView:
         self.arrow_length = arrow_length
         self.units = units
         self.magnitude_names = magnitude_names
+        self.show_magnitude = show_magnitude
         self.names = list(names) if names is not None else ([""] * count)
         self.root = scene.add_frame(prefix, show_axes=False, visible=visible)
         zeros = np.zeros((count, 2, 3))
@@ -74,7 +76,8 @@ class ScrewAxesView:
         kind = 1 if math.isinf(h) else 0
         parts = [self.names[i]] if self.names[i] else []
         parts.append(f"h = {style.pitch_text(h, self.units[2])}")
-        parts.append(f"{self.magnitude_names[kind]} = {style.num(magnitude)} {self.units[kind]}")
+        if self.show_magnitude:
+            parts.append(f"{self.magnitude_names[kind]} = {style.num(magnitude)} {self.units[kind]}")
         return "  ".join(parts)
 
     def update(self, axes: ScrewAxis, anchors=None) -> None:
