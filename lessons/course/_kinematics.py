@@ -12,6 +12,8 @@ import screwcore as sc
 from screwcore.robots.dh import DHTable
 
 Z = np.array([0.0, 0.0, 1.0])
+QUARTERS = (0.0, math.pi / 2, -math.pi / 2, math.pi)
+UR5_SCALE = 3.0  # the UR5 (under 1 m) is drawn enlarged to be seen beside the 3 m planar arm
 
 
 def angle_tex(theta: float) -> str:

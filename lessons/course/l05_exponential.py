@@ -156,12 +156,14 @@ class Exponential(Lesson):
     title = "The exponential map"
     summary = "exp([S]θ) turns a screw and an angle into a pose: Rodrigues' formula, small angles, finite screws."
     exercises = (RodriguesRotation(), ScrewDisplacement(), FirstOrder())
+    camera = ((4.0, -5.0, 3.5), (0.5, 0.0, 0.5))
     text = r"""
 A unit screw $S = (\omega, v)$ (with $|\omega| = 1$, or $\omega = 0$ and $|v| = 1$ for a translation)
 followed for an angle $\theta$ moves a body from the space frame to the pose
 
-$$T = e^{[S]\theta} = I + [S]\theta + \frac{([S]\theta)^2}{2!} + \frac{([S]\theta)^3}{3!} + \cdots,
-\qquad [S] = \begin{bmatrix} \lbrack\omega\rbrack & v \\ 0 & 0 \end{bmatrix},$$
+$$T = e^{[S]\theta} = I + [S]\theta + \frac{([S]\theta)^2}{2!} + \frac{([S]\theta)^3}{3!} + \cdots,$$
+
+$$[S] = \begin{bmatrix} \lbrack\omega\rbrack & v \\ 0 & 0 \end{bmatrix},$$
 
 where $[\omega]$ is the skew matrix with $[\omega]x = \omega\times x$. This is the matrix exponential;
 lesson 1 used its inverse, the logarithm. Moving along the screw from a pose $T_0$ instead gives
@@ -172,8 +174,9 @@ series collapses into sines and cosines:
 
 $$e^{[\omega]\theta} = I + \sin\theta\,[\omega] + (1 - \cos\theta)\,[\omega]^2 ,$$
 
-$$e^{[S]\theta} = \begin{bmatrix} e^{[\omega]\theta} & G(\theta)\,v \\ 0 & 1 \end{bmatrix},
-\qquad G(\theta) = I\theta + (1 - \cos\theta)[\omega] + (\theta - \sin\theta)[\omega]^2 .$$
+$$e^{[S]\theta} = \begin{bmatrix} e^{[\omega]\theta} & G(\theta)\,v \\ 0 & 1 \end{bmatrix},$$
+
+$$G(\theta) = I\theta + (1 - \cos\theta)[\omega] + (\theta - \sin\theta)[\omega]^2 .$$
 
 For a translation ($\omega = 0$) all powers past the first vanish: $e^{[S]\theta}$ has $R = I$ and
 $p = v\theta$.

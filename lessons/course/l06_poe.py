@@ -9,14 +9,12 @@ import numpy as np
 import screwcore as sc
 from app.primitives import ChainView, FrameView, ScrewAxesView
 from lessons import params as rp
-from lessons.course._kinematics import angle_tex, angles_tex, planar_3r, planar_3r_dh, ur5_dh
+from lessons.course._kinematics import QUARTERS, UR5_SCALE, angle_tex, angles_tex, planar_3r, planar_3r_dh, ur5_dh
 from lessons.exercise import Exercise
 from lessons.latexfmt import TWIST, XYZ, mat, num, vec
 from lessons.lesson import Lesson
 from screwcore.robots.dh import DHTable, dh_fk, dh_frames, dh_to_poe
 
-QUARTERS = (0.0, math.pi / 2, -math.pi / 2, math.pi)
-UR5_SCALE = 3.0  # the UR5 (under 1 m) is drawn enlarged to be seen beside the 3 m planar arm
 SCREWS = ("at home: S_i", "now: S_i(θ) (lesson 8)", "hidden")
 
 
@@ -153,6 +151,7 @@ class ProductOfExponentials(Lesson):
     title = "Product of exponentials"
     summary = "T(θ) = e^[S₁]θ₁ ⋯ e^[Sₙ]θₙ M: a home pose and one screw per joint; a planar 3R, the UR5, and DH."
     exercises = (PlanarTool(), ScrewFromDH(), UR5OneJoint())
+    camera = ((2.5, -4.0, 3.2), (1.3, 0.4, 0.3))
     text = r"""
 A serial arm is described by two things measured once, with every joint at zero (the **home**
 configuration): the tool pose $M$ there, and for each joint $i$ its screw $S_i$ in the space frame,
@@ -179,8 +178,9 @@ and 0.392 m apart.
 $i$, $x_i$ along the common normal of two neighbouring axes) and describes each link by four numbers;
 in the standard convention
 
-$$T(\theta) = A_1(\theta_1)\cdots A_n(\theta_n), \qquad
-A_i = \mathrm{Rot}_z(\theta_i)\,\mathrm{Trans}_z(d_i)\,\mathrm{Trans}_x(a_i)\,\mathrm{Rot}_x(\alpha_i).$$
+$$T(\theta) = A_1(\theta_1)\cdots A_n(\theta_n),$$
+
+$$A_i = \mathrm{Rot}_z(\theta_i)\,\mathrm{Trans}_z(d_i)\,\mathrm{Trans}_x(a_i)\,\mathrm{Rot}_x(\alpha_i).$$
 
 For the planar 3R, $a_i = 1$ and $\alpha_i = d_i = 0$, and $A_1A_2A_3$ is the same matrix as the POE
 above. For the UR5, Universal Robots' table ($d_1 = 0.089$, $a_2 = -0.425$, $a_3 = -0.392$,
@@ -238,6 +238,7 @@ drawn {scale}× enlarged.
             }
         for m in self.models.values():
             m["home"].update(m["robot"].home)
+            m["chain"].ellipsoid_visible = False  # manipulability comes in lesson 9
 
     def update(self):
         key = self.robot_choice.value

@@ -146,8 +146,9 @@ frame we write them in, because $v$ is the velocity of the body point at that fr
 the frame $\{b\}$ sits at $T_{ab} = (R, p)$ in $\{a\}$, the same twist has coordinates
 
 $$V_a = \mathrm{Ad}_{T_{ab}} V_b, \qquad
-\mathrm{Ad}_{T} = \begin{bmatrix} R & 0 \\ \lbrack p\rbrack R & R \end{bmatrix}, \qquad
-\omega_a = R\,\omega_b, \quad v_a = p\times R\,\omega_b + R\,v_b .$$
+\mathrm{Ad}_{T} = \begin{bmatrix} R & 0 \\ \lbrack p\rbrack R & R \end{bmatrix},$$
+
+$$\omega_a = R\,\omega_b, \qquad v_a = p\times R\,\omega_b + R\,v_b .$$
 
 $R$ turns the vectors into $\{a\}$'s axes, and $p\times\omega_a$ moves the reference point from $\{b\}$'s
 origin to $\{a\}$'s (lesson 4: $v_P = v + \omega\times p$). The inverse is $\mathrm{Ad}_{T_{ab}}^{-1} =
