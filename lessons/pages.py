@@ -88,7 +88,7 @@ class ExerciseView:
 
     def check(self):
         fb = self.exercise.check(self.answer.value, self.params)
-        self.feedback.content = _safe(("✅ " if fb.correct else "❌ ") + fb.message)
+        self.feedback.content = _safe(("**✓** " if fb.correct else "✗ ") + fb.message)
         if fb.correct:
             self.page.progress.mark(self.page.lesson_cls.id, self.exercise.key)
             self.folder.label = self._label()
