@@ -239,29 +239,30 @@ drawn {scale}× enlarged.
         for m in self.models.values():
             m["home"].update(m["robot"].home)
             m["chain"].ellipsoid_visible = False  # manipulability comes in lesson 9
+            r = m["robot"]
+            m["home_screws"].update(sc.screw_axis(r.screws), anchors=r.link_frames[: r.dof, :3, 3])
 
     def update(self):
+        """Both arms are kept up to date (the hidden one too), so switching robots shows the current θ."""
         key = self.robot_choice.value
+        mode = self.screw_mode.value
+        for i, s in enumerate(self.joints):
+            s.visible = i < self.models[key]["robot"].dof
         for k, m in self.models.items():
             m["root"].visible = k == key
-        m = self.models[key]
-        robot, n = m["robot"], m["robot"].dof
-        for i, s in enumerate(self.joints):
-            s.visible = i < n
-        theta = np.radians([s.value for s in self.joints[:n]])
-        state = m["chain"].update(theta)
-        mode = self.screw_mode.value
-        m["chain"].screws_visible = mode.startswith("now")
-        m["home_screws"].visible = mode.startswith("at home")
-        m["home_screws"].update(sc.screw_axis(robot.screws), anchors=robot.link_frames[:n, :3, 3])
-        m["home"].visible = bool(self.home_shown.value)
-        frames = dh_frames(m["table"], theta)
-        for view, F in zip(m["dh"], frames):
-            view.update(F)
-            view.visible = bool(self.dh_shown.value)
-        T_dh = dh_fk(m["table"], theta)
-        self.show(
-            self.values,
-            f"$T = e^{{[S_1]\\theta_1}}\\cdots e^{{[S_{n}]\\theta_{n}}}M = {mat(state.T, 3)}$  \n"
-            f"DH product: $\\max|A_1\\cdots A_{n} - T| = {np.abs(T_dh - state.T).max():.1e}$",
-        )
+            n = m["robot"].dof
+            theta = np.radians([s.value for s in self.joints[:n]])
+            state = m["chain"].update(theta)
+            m["chain"].screws_visible = mode.startswith("now")
+            m["home_screws"].visible = mode.startswith("at home")
+            m["home"].visible = bool(self.home_shown.value)
+            for view, F in zip(m["dh"], dh_frames(m["table"], theta)):
+                view.update(F)
+                view.visible = bool(self.dh_shown.value)
+            if k == key:
+                T_dh = dh_fk(m["table"], theta)
+                self.show(
+                    self.values,
+                    f"$T = e^{{[S_1]\\theta_1}}\\cdots e^{{[S_{n}]\\theta_{n}}}M = {mat(state.T, 3)}$  \n"
+                    f"DH product: $\\max|A_1\\cdots A_{n} - T| = {np.abs(T_dh - state.T).max():.1e}$",
+                )

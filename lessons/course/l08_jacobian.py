@@ -202,35 +202,35 @@ the twist's screw is then that joint's column. The UR5 is drawn {scale}× enlarg
             self.models[key]["chain"].ellipsoid_visible = False  # manipulability comes in lesson 9
 
     def update(self):
+        """Both arms are kept up to date (the hidden one too), so switching robots shows the current θ, θ̇."""
         key = self.robot_choice.value
+        mode = "space" if self.mode.value.startswith("space") else "body"
+        for i in range(6):
+            self.joints[i].visible = self.rates[i].visible = i < self.models[key]["robot"].dof
         for k, m in self.models.items():
             m["root"].visible = k == key
-        m = self.models[key]
-        robot, n = m["robot"], m["robot"].dof
-        for i in range(6):
-            self.joints[i].visible = self.rates[i].visible = i < n
-        mode = "space" if self.mode.value.startswith("space") else "body"
-        if m["chain"].mode != mode:
-            m["chain"].set_mode(mode)
-        theta0 = np.radians([s.value for s in self.joints[:n]])
-        rates = np.array([s.value for s in self.rates[:n]])
-        ts = np.linspace(0.0, self.duration, 61)
-        m["path"].update(robot.fk(theta0 + ts[:, None] * rates)[:, :3, 3])
-        theta = theta0 + self.t * self.duration * rates
-        state = m["chain"].update(theta)
-        V_s = geometry.twist_from_rates(state.J_s, rates)
-        p = state.T[:3, 3]
-        moving = bool(np.any(V_s))
-        m["twist_axis"].visible = moving
-        if moving:
-            m["twist_axis"].update(sc.screw_axis(V_s), anchor=p)
-        m["twist"].update(V_s, reference=p)
-        J = state.J_s if mode == "space" else state.J_b
-        V = V_s if mode == "space" else geometry.twist_from_rates(state.J_b, rates)
-        name = "s" if mode == "space" else "b"
-        self.show(
-            self.values,
-            f"$J_{name}(\\theta) = {mat(J, 2)}$  \n"
-            f"$V_{name} = J_{name}\\dot\\theta = {vec(V, 3)}$  \n"
-            f"tool at $p = {vec(p, 3)}$ m, moving at $\\dot p = {vec(sc.point_velocity(V_s, p), 3)}$ m/s",
-        )
+            robot, n = m["robot"], m["robot"].dof
+            if m["chain"].mode != mode:
+                m["chain"].set_mode(mode)
+            theta0 = np.radians([s.value for s in self.joints[:n]])
+            rates = np.array([s.value for s in self.rates[:n]])
+            ts = np.linspace(0.0, self.duration, 61)
+            m["path"].update(robot.fk(theta0 + ts[:, None] * rates)[:, :3, 3])
+            state = m["chain"].update(theta0 + self.t * self.duration * rates)
+            V_s = geometry.twist_from_rates(state.J_s, rates)
+            p = state.T[:3, 3]
+            moving = bool(np.any(V_s))
+            m["twist_axis"].visible = moving
+            if moving:
+                m["twist_axis"].update(sc.screw_axis(V_s), anchor=p)
+            m["twist"].update(V_s, reference=p)
+            if k == key:
+                J = state.J_s if mode == "space" else state.J_b
+                V = V_s if mode == "space" else geometry.twist_from_rates(state.J_b, rates)
+                name = "s" if mode == "space" else "b"
+                self.show(
+                    self.values,
+                    f"$J_{name}(\\theta) = {mat(J, 2)}$  \n"
+                    f"$V_{name} = J_{name}\\dot\\theta = {vec(V, 3)}$  \n"
+                    f"tool at $p = {vec(p, 3)}$ m, moving at $\\dot p = {vec(sc.point_velocity(V_s, p), 3)}$ m/s",
+                )
