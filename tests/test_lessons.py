@@ -133,6 +133,8 @@ def _values(control):
     if isinstance(control.value, bool):
         return [not control.value, control.value]
     lo, hi = control.min, control.max
+    if lo is None or hi is None:  # an unbounded number input
+        return [control.value - 1, control.value + 1]
     return [lo, hi, 0.5 * (lo + hi) if control.step is None else round((lo + hi) / 2 / control.step) * control.step]
 
 
