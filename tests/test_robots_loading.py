@@ -369,3 +369,44 @@ def test_example_robots_not_installed_says_how_to_install(monkeypatch):
 def test_unknown_example_name_suggests_close_names():
     with pytest.raises(sc.RobotFileError, match="did you mean .*ur5"):
         sc.load_robot("example:ur55")
+
+
+# ---- random URDF chains against yourdfpy ------------------------------------------------------------------
+
+coord = st.floats(-1, 1).map(lambda x: round(x, 4))
+joint_spec = st.tuples(
+    st.sampled_from(["revolute", "continuous", "prismatic", "fixed"]),
+    st.tuples(coord, coord, coord),  # origin xyz
+    st.tuples(coord, coord, coord).map(lambda r: tuple(3 * x for x in r)),  # origin rpy
+    st.tuples(coord, coord, coord).filter(lambda a: np.linalg.norm(a) > 0.1),  # axis (normalized below)
+)
+
+
+def random_urdf(specs) -> str:
+    links = "".join(f'<link name="l{i}"/>' for i in range(len(specs) + 1))
+    joints = []
+    for i, (jt, xyz, rpy, axis) in enumerate(specs):
+        a = np.array(axis) / np.linalg.norm(axis)
+        limit = '<limit lower="-2" upper="2" effort="1" velocity="1"/>' if jt in ("revolute", "prismatic") else ""
+        joints.append(
+            f'<joint name="j{i}" type="{jt}"><parent link="l{i}"/><child link="l{i + 1}"/>'
+            f'<origin xyz="{" ".join(map(repr, xyz))}" rpy="{" ".join(map(repr, rpy))}"/>'
+            f'<axis xyz="{" ".join(repr(float(x)) for x in a)}"/>{limit}</joint>'
+        )
+    return f'<?xml version="1.0"?><robot name="random">{links}{"".join(joints)}</robot>'
+
+
+@given(specs=st.lists(joint_spec, min_size=1, max_size=8), seed=st.integers(0, 2**31))
+def test_random_urdf_chains_poe_equals_yourdfpy(tmp_path_factory, specs, seed):
+    path = tmp_path_factory.mktemp("urdf") / "random.urdf"
+    path.write_text(random_urdf(specs))
+    if all(jt == "fixed" for jt, *_ in specs):
+        with pytest.raises(sc.RobotFileError, match="no revolute, continuous or prismatic joint"):
+            sc.load_robot(path)
+        return
+    robot = sc.load_robot(path, meshes=False)
+    assert robot.joint_types == ["prismatic" if jt == "prismatic" else "revolute" for jt, *_ in specs if jt != "fixed"]
+    theta = np.random.default_rng(seed).uniform(-2, 2, (10, robot.dof))
+    np.testing.assert_allclose(robot.fk(theta), robot.reference_fk(theta), atol=1e-9)
+    np.testing.assert_allclose(robot.frames(theta)[:, -1], robot.fk(theta), atol=1e-12)
+    assert [f for f in sc.robots.lint(robot) if f.severity == "error"] == []

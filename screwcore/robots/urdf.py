@@ -311,6 +311,10 @@ def robot_from_urdf(path: Path, base_link=None, tip_link=None, meshes=True) -> R
                 f"{path}: line {j.line}: joint {j.name!r} on the chain {base} → {tip} is {why}, which is not "
                 f"supported; choose tip_link above it (e.g. {j.parent!r}) or base_link below it (e.g. {j.child!r})"
             )
+    if not any(j.type in MOVABLE for j in chain):
+        raise RobotFileError(
+            f"{path}: the chain {base} → {tip} has no revolute, continuous or prismatic joint; choose another tip_link"
+        )
     poses = zero_poses(root, children)
     to_base = np.linalg.inv(poses[base])
     screws, frames, jnames, jtypes, cont, limits, lnames, warnings = [], [], [], [], [], [], [], []
