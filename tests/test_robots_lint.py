@@ -12,7 +12,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 import screwcore as sc
-from screwcore.robots import lint, lint_robot, singularity_report
+from screwcore.robots import lint, lint_robot, reference_error, singularity_report
 
 # A 3R + P arm that is not singular at home (rank 4): z through the origin, y through (0, 0, 0.5),
 # x through (0, 0.3, 0.5), and a slide along z. v = -ω × q by hand.
@@ -216,3 +216,38 @@ def test_generic_dependency_gives_the_combination(tmp_path):
     robot = screw_list(tmp_path, [s1, s2, s3])
     rep = singularity_report(robot, np.zeros(3))
     assert rep.groups == [[0, 1, 2]] and "linearly dependent screws" in rep.message and "Ŝ3" in rep.message
+
+
+# ---- POE against the file's own kinematics --------------------------------------------------------------
+
+DATA = __import__("pathlib").Path(__file__).parent / "data" / "robots"
+
+
+@pytest.mark.parametrize("source", ["panda", "scara_cobra600", str(DATA / "arm_pkg" / "urdf" / "arm3.urdf")])
+def test_reference_error_is_zero_and_a_wrong_screw_shows(source):
+    robot = sc.load_robot(source, meshes=False) if source.endswith(".urdf") else sc.load_robot(source)
+    theta = np.random.default_rng(3).uniform(-1, 1, (20, robot.dof)) * 0.5
+    dp, dr = reference_error(robot, theta)
+    assert dp.shape == dr.shape == (20,) and dp.max() < 1e-9 and dr.max() < 1e-9
+    assert np.allclose(robot.screws[0, :3], [0, 0, 1])
+    robot.screws[0, 3:] += [0.0, 0.02, 0.0]  # joint 1's axis (along z) moved 2 cm in x: still a valid screw
+    assert [f for f in lint(robot) if f.severity == "error"] == []  # lint cannot see it ...
+    dp, dr = reference_error(robot, theta)  # ... the file's own kinematics does: |Δp| = 2 · 0.02 · |sin(θ1/2)|
+    np.testing.assert_allclose(dp, 0.04 * np.abs(np.sin(theta[:, 0] / 2)), atol=1e-9)
+    assert dr.max() < 1e-9
+
+
+def test_reference_error_needs_a_reference():
+    with pytest.raises(ValueError, match="no reference"):
+        reference_error(sc.load_robot("ur5"), np.zeros(6))
+
+
+def test_urdf_limit_without_bounds_defaults_to_zero_and_is_reported(tmp_path):
+    path = tmp_path / "r.urdf"
+    path.write_text(
+        '<robot name="r"><link name="a"/><link name="b"/><joint name="j" type="revolute"><parent link="a"/>'
+        '<child link="b"/><axis xyz="0 0 1"/><limit effort="1" velocity="1"/></joint></robot>'
+    )
+    robot = sc.load_robot(path)
+    np.testing.assert_array_equal(robot.limits, [[0.0, 0.0]])
+    assert [(f.rule, f.joint) for f in lint(robot)] == [("limits-inverted", "j")]

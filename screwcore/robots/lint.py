@@ -130,6 +130,19 @@ def lint(robot) -> list[Finding]:
 lint_robot = lint
 
 
+def reference_error(robot, theta) -> tuple[np.ndarray, np.ndarray]:
+    """(position error |p − p_ref| in m, orientation error |log(Rᵀ R_ref)| in rad) between robot.fk(θ) and
+    robot.reference_fk(θ), over θ's batch; ValueError if the robot has no reference_fk."""
+    if robot.reference_fk is None:
+        raise ValueError(f"robot {robot.name!r} has no reference forward kinematics")
+    from ..so3 import log_so3
+
+    T, T_ref = robot.fk(theta), np.asarray(robot.reference_fk(theta))
+    dp = np.linalg.norm(T[..., :3, 3] - T_ref[..., :3, 3], axis=-1)
+    R = np.swapaxes(T[..., :3, :3], -1, -2) @ T_ref[..., :3, :3]
+    return dp, np.linalg.norm(log_so3(R), axis=-1)
+
+
 @dataclass(frozen=True)
 class SingularityReport:
     """rank of J(θ) (of full_rank = min(6, n)); groups: minimal sets of dependent joints (0-based);

@@ -159,9 +159,7 @@ class Parser:
         lim = el.find("limit")
         if lim is not None and jt in ("revolute", "prismatic"):
             for attr in ("lower", "upper"):
-                text = lim.get(attr)
-                if text is None:
-                    continue
+                text = lim.get(attr, "0")  # the URDF spec's default; lint then reports a joint that cannot move
                 try:
                     value = float(text)
                 except ValueError:
