@@ -183,9 +183,10 @@ $$T(\theta) = A_1(\theta_1)\cdots A_n(\theta_n),$$
 $$A_i = \mathrm{Rot}_z(\theta_i)\,\mathrm{Trans}_z(d_i)\,\mathrm{Trans}_x(a_i)\,\mathrm{Rot}_x(\alpha_i).$$
 
 For the planar 3R, $a_i = 1$ and $\alpha_i = d_i = 0$, and $A_1A_2A_3$ is the same matrix as the POE
-above. For the UR5, Universal Robots' table ($d_1 = 0.089$, $a_2 = -0.425$, $a_3 = -0.392$,
-$d_4 = 0.109$, $d_5 = 0.095$, $d_6 = 0.082$, $\alpha = (\pi/2, 0, 0, \pi/2, -\pi/2, 0)$) gives the
-POE model when its base frame is turned by $\pi$ about $z$. Going from DH to POE is direct: $M$ is
+above. For the UR5, Universal Robots' table, rounded to the millimetre as in Modern Robotics
+($d_1 = 0.089$, $a_2 = -0.425$, $a_3 = -0.392$, $d_4 = 0.109$, $d_5 = 0.095$, $d_6 = 0.082$,
+$\alpha = (\pi/2, 0, 0, \pi/2, -\pi/2, 0)$), gives the POE model when its base frame is turned by
+$\pi$ about $z$. Going from DH to POE is direct: $M$ is
 the DH product at zero, and $S_i$ is the $z$ axis of DH frame $i - 1$ there. The differences: DH uses
 4 numbers per joint but needs the link frames and their rules; POE uses 6 per joint but only the space
 and tool frames, any home you like, and treats prismatic joints the same way. For nearly parallel
