@@ -39,6 +39,7 @@ def guarded(client: viser.ClientHandle, fn=None, *, title: str = "Something went
 
     Usable as guarded(client, fn) or as a decorator @guarded(client). With `lock`, the call runs under it
     (callbacks then recompute from the current `.value`s, so a late thread cannot leave a stale picture).
+    What the callback changes is sent as one atomic batch.
     """
     if fn is None:
         return lambda f: guarded(client, f, title=title, lock=lock)
@@ -47,8 +48,9 @@ def guarded(client: viser.ClientHandle, fn=None, *, title: str = "Something went
     def wrapper(*args, **kwargs):
         try:
             if lock is None:
-                return fn(*args, **kwargs)
-            with lock:
+                with client.atomic():
+                    return fn(*args, **kwargs)
+            with lock, client.atomic():  # the tab applies the whole redraw at once
                 return fn(*args, **kwargs)
         except Exception as exc:
             log.exception("callback %s failed for client %s", getattr(fn, "__name__", fn), client.client_id)

@@ -5,6 +5,7 @@ Everything the app places in the scene that needs a formula comes from here (or 
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -63,10 +64,16 @@ def axis_grid(point, direction, extent: float, n: int, n_axial: int | None = Non
     if not (isinstance(extent, int | float | np.floating) and math.isfinite(extent) and extent > 0):
         raise ValueError(f"extent must be a positive finite number, got {extent!r}")
     T = axis_frame(point, direction)
+    return _local_grid(float(extent), int(n), int(n_axial)) @ T[:3, :3].T + T[:3, 3]
+
+
+@functools.lru_cache(maxsize=16)
+def _local_grid(extent: float, n: int, n_axial: int) -> np.ndarray:
     s = np.linspace(-extent, extent, n) if n > 1 else np.zeros(1)
     a = np.linspace(-extent, extent, n_axial) if n_axial > 1 else np.zeros(1)
-    local = np.stack(np.meshgrid(s, s, a, indexing="ij"), axis=-1).reshape(-1, 3)
-    return local @ T[:3, :3].T + T[:3, 3]
+    grid = np.stack(np.meshgrid(s, s, a, indexing="ij"), axis=-1).reshape(-1, 3)
+    grid.flags.writeable = False
+    return grid
 
 
 def screw_path(S, point, thetas) -> np.ndarray:

@@ -4,6 +4,7 @@ end-effector twist V_s = J_s θ̇ drawn as its instantaneous screw axis with its
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 
@@ -65,9 +66,9 @@ class RobotView(Page):
         self.build_gui(theta0, rates0, field_density)
         self.build_scene(field_density)
         self.state: RobotState | None = None
+        self.put = style.Assigner()
         self.connect()
         with self.lock:
-            self.update()
             self.update_layers()
 
     def camera(self):
@@ -118,10 +119,11 @@ class RobotView(Page):
                 self.field_density = gui.add_slider("field points per side", 2, 16, 1, int(field_density))
 
     def shipped_key(self) -> str | None:
-        for key in sc.shipped_robots():
-            if self.robot.path and self.robot.path.endswith((f"{key}.yaml", f"{key}.yml", f"{key}.json")):
-                return key
-        return None
+        """The shipped_robots() name of this robot's file, if it is one of them."""
+        if not self.robot.path:
+            return None
+        mine = Path(self.robot.path).resolve()
+        return next((k for k, p in sc.shipped_robots().items() if Path(p).resolve() == mine), None)
 
     def build_scene(self, field_density: int) -> None:
         self.chain = ChainView(self.scene, self.name("chain"), self.robot)
@@ -178,8 +180,8 @@ class RobotView(Page):
     def draw(self, state: RobotState) -> None:
         self.chain.draw(state.chain)
         moving = state.V_s is not None
-        self.twist_axis.root.visible = moving and self.show_twist_axis.value
-        self.field.visible = moving and self.show_field.value
+        self.put(self.twist_axis.root, "visible", moving and self.show_twist_axis.value)
+        self.put(self.field.root, "visible", moving and self.show_field.value)
         if moving:
             self.twist_axis.update(state.axis, anchor=state.chain.T[:3, 3])
             if state.field is not None:
@@ -188,16 +190,7 @@ class RobotView(Page):
     def update_layers(self) -> None:
         self.chain.screws_visible = self.show_screws.value
         self.chain.ellipsoid_visible = self.show_ellipsoid.value
-        if self.state is not None and self.state.V_s is not None:
-            self.twist_axis.visible = self.show_twist_axis.value
-            if self.show_field.value and not self.field.visible:
-                self.field.update(
-                    self.state.V_s,
-                    near=self.state.chain.T[:3, 3],
-                    extent=self.field_extent.value,
-                    density=int(self.field_density.value),
-                )
-            self.field.visible = self.show_field.value
+        self.update()  # the twist axis and the field: shown (and computed) only when switched on
 
     def go_home(self) -> None:
         for s in self.joint_sliders:
