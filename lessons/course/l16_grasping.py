@@ -107,7 +107,7 @@ class ConeEdge(Exercise):
         return (
             f"A finger with friction coefficient $\\mu = {num(p['mu'])}$ touches an object at $c = {vec(p['c'])}$, "
             f"where the inward normal is $n = {vec(p['n'])}$. It presses with normal force {num(p['fn'])} N and "
-            f"pulls sideways along $t = {vec(p['t'])}$ as hard as friction allows without slipping. "
+            f"drags sideways along $t = {vec(p['t'])}$ as hard as friction allows without slipping. "
             "Find the wrench it applies (moments about the origin)."
         )
 
@@ -171,6 +171,7 @@ class Grasping(Lesson):
     summary = "Each finger applies wrenches from a cone; a grasp holds against everything when they span all wrenches."
     exercises = (FingerWrenches(), ConeEdge(), BalanceLoad())
     camera = ((2.6, -3.2, 2.0), (0.0, 0.0, 0.0))
+    grid = False  # the world grid would cut through the object
     text = r"""
 A finger touching an object at the point $c$ can only push, never pull. Let $n$ be the unit
 normal of the surface at $c$, pointing **into** the object. A force $f$ applied at $c$ gives
