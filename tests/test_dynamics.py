@@ -510,8 +510,10 @@ def test_bad_input():
 @settings(max_examples=30)
 def test_agrees_with_the_modern_robotics_library(rc, data):
     mr = pytest.importorskip("modern_robotics")
-    theta, dtheta, ddtheta = _state(data.draw, rc.n)
-    f_tip = data.draw(vec(6, 2.0))
+    # uniform random states: MR's MatrixExp6 treats rotations below 1e-6 rad as none, so no tiny angles
+    rng = np.random.default_rng(data.draw(st.integers(0, 2**32 - 1)))
+    theta, dtheta, ddtheta = rng.uniform(-np.pi, np.pi, (3, rc.n))
+    f_tip = rng.normal(size=6)
     args = (list(rc.Mlist), list(rc.G), rc.S.T)
     np.testing.assert_allclose(
         sc.inverse_dynamics(rc.chain, theta, dtheta, ddtheta, G0, f_tip),

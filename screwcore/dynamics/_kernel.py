@@ -4,7 +4,8 @@ Every quantity is a list of components. A component is a float64 array of shape 
 configuration of the batch) or a Python float: the same code runs on a whole batch at once or, for
 small batches, on plain floats one configuration at a time. The zeros of the model (in a joint
 screw, an inertia, a transform, a zero gravity or velocity) are the constant ZERO, which makes
-products with it vanish and sums skip it at no cost: that is where the speed comes from.
+products with it vanish and sums skip it at no cost, and its ones are ONE, which multiplies for free:
+that is where the speed comes from.
 """
 
 from __future__ import annotations
@@ -42,24 +43,68 @@ class _Zero(float):
         return "ZERO"
 
 
-ZERO = _Zero()
+class _One(float):
+    """An exact, known one: ONE·x = x at no arithmetic cost; otherwise it is the number 1."""
+
+    __array_ufunc__ = None
+
+    def __new__(cls):
+        return super().__new__(cls, 1.0)
+
+    def __mul__(self, other):
+        return other
+
+    __rmul__ = __mul__
+
+    def __add__(self, other):
+        return 1.0 + other
+
+    def __radd__(self, other):
+        return other + 1.0
+
+    def __sub__(self, other):
+        return 1.0 - other
+
+    def __rsub__(self, other):
+        return other - 1.0
+
+    def __neg__(self):
+        return -1.0
+
+    def __truediv__(self, other):
+        return 1.0 / other
+
+    def __rtruediv__(self, other):
+        return other
+
+    def __repr__(self):
+        return "ONE"
+
+
+ZERO, ONE = _Zero(), _One()
 ZEROS6 = [ZERO] * 6
 
 
-def known_zeros(x):
-    """The nested list x with every exact 0.0 replaced by ZERO."""
+def known_constants(x):
+    """The nested list x with every exact 0.0 replaced by ZERO and every 1.0 by ONE."""
     if isinstance(x, list):
-        return [known_zeros(v) for v in x]
-    return ZERO if x == 0.0 else x
+        return [known_constants(v) for v in x]
+    return ZERO if x == 0.0 else ONE if x == 1.0 else x
 
 
 def dot(a, b):
-    """Σ a_k b_k (each product is ZERO or a fresh array or float, so accumulating in place is safe)."""
-    out = ZERO
+    """Σ a_k b_k, accumulating in place once the sum is an array of its own."""
+    out, owned = ZERO, False
     for x, y in zip(a, b):
         t = x * y
-        if t is not ZERO:
+        if t is ZERO:
+            continue
+        if owned:
             out += t
+        elif out is ZERO:
+            out, owned = t, t is not x and t is not y  # ONE·y is y itself, not a new array
+        else:
+            out, owned = out + t, True
     return out
 
 
@@ -123,11 +168,13 @@ class Model:
 
     def __init__(self, A: np.ndarray, w: np.ndarray, coef: np.ndarray, G: np.ndarray, tip: np.ndarray):
         self.n = A.shape[0]
-        self.A = known_zeros(A.tolist())
+        self.A = known_constants(A.tolist())
         self.w = w.tolist()
-        self.coef = known_zeros(coef.tolist())  # (n, 12, 4): R00..R22, p0..p2 by basis (1, θ, sin, cos)
-        self.G = known_zeros(G.tolist())
-        self.tip = (known_zeros(tip[:3, :3].reshape(9).tolist()), known_zeros(tip[:3, 3].tolist()))  # T_{n+1,n}
+        self.coef = known_constants(coef.tolist())  # (n, 12, 4): R00..R22, p0..p2 by basis (1, θ, sin, cos)
+        self.G = known_constants(G.tolist())
+        # G_i = [[I, 0], [0, m·1]]: frame {i} is at the centre of mass
+        self.com_frame = [not G_i[:3, 3:].any() and (G_i[3:, 3:] == G_i[3, 3] * np.eye(3)).all() for G_i in G]
+        self.tip = (known_constants(tip[:3, :3].reshape(9).tolist()), known_constants(tip[:3, 3].tolist()))  # T_{n+1,n}
 
     def transforms(self, theta, sin, cos):
         """[T_{i,i-1}(θ_i)] as (R, p) component lists."""
@@ -135,10 +182,10 @@ class Model:
         for i in range(self.n):
             w = self.w[i]
             if w == 0.0:
-                basis = (1.0, theta[i], ZERO, ZERO)
+                basis = (ONE, theta[i], ZERO, ZERO)
             else:
                 x = theta[i] if w == 1.0 else w * theta[i]
-                basis = (1.0, theta[i], sin(x), cos(x))
+                basis = (ONE, theta[i], sin(x), cos(x))
             e = [dot(c, basis) for c in self.coef[i]]
             out.append((e[:9], e[9:]))
         return out
@@ -172,7 +219,12 @@ def rnea(k: Model, T, dtheta, ddtheta, gravity, f_tip):
     for i in range(n - 1, -1, -1):
         F = adjoint_t(k.tip if i == n - 1 else T[i + 1], F)
         G = k.G[i]
-        F = vadd(vadd(F, matvec(G, dV[i])), coadjoint_bracket(V[i], matvec(G, V[i])))
+        P = matvec(G, V[i])
+        if k.com_frame[i]:  # {V, P} with l = m v, so that v × l = 0
+            bracket = cross(V[i][:3], P[:3]) + cross(V[i][:3], P[3:])
+        else:
+            bracket = coadjoint_bracket(V[i], P)
+        F = vadd(vadd(F, matvec(G, dV[i])), bracket)
         tau[i] = dot(k.A[i], F)
     return tau
 

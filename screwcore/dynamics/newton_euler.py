@@ -44,7 +44,7 @@ def _evaluate(chain: Chain, kernel, out_shape: tuple[int, ...], **inputs):
         if a is None:
             args[name] = [K.ZERO] * inputs[name][1]
         elif a.ndim == 1:
-            args[name] = K.known_zeros(a.tolist())
+            args[name] = K.known_constants(a.tolist())
     if N <= FLOAT_LOOP_MAX:
         rows = []
         for j in range(N):
