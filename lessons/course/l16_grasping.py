@@ -201,7 +201,8 @@ with frictionless contacts: the object is locked by geometry alone. Positively s
 $\mathbb{R}^6$ takes at least 7 vectors, so form closure needs at least 7 contacts in space (4 in
 the plane). Two point contacts with friction are never enough in space: every force they apply
 passes through $c_1$ or $c_2$, so none has a moment about the line $c_1c_2$, and a torque
-about that line cannot be resisted. Soft fingers supply exactly that moment.
+about that line cannot be resisted. For opposite fingers, whose normals lie along that line, soft fingers
+supply exactly that moment.
 
 How *well* a grasp holds is measured by the Ferrari–Canny margin $\varepsilon$: the radius of the
 largest ball about $0$ inside the convex hull of the primitive wrenches (moments divided by a length,

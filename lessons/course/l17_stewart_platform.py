@@ -196,9 +196,10 @@ class StewartPlatform(Lesson):
     camera = ((2.8, -3.4, 2.4), (0.0, 0.0, 0.6))
     text = r"""
 A **Stewart–Gough platform** carries a moving platform on six legs. Each leg has a universal
-joint at the base, a prismatic actuator and a spherical joint at the platform (U-P-S). Neither
-end joint can pass a moment, so leg $i$ can only push or pull along its own line: it applies the
-**zero-pitch wrench** $f_i\,\$_i$, where
+joint at the base, a prismatic actuator and a spherical joint at the platform (U-P-S). The
+spherical joint passes only a force through its centre, and the universal joint lets the leg
+swing freely across its line in both directions, so that force must lie along the leg: with the
+actuator force $f_i$, leg $i$ applies the **zero-pitch wrench** $f_i\,\$_i$, where
 
 $$\$_i = (b_i\times u_i,\ u_i), \qquad u_i = \frac{P_i - b_i}{l_i},$$
 

@@ -157,7 +157,7 @@ Both rotate the body in exactly the same way; they differ in where the body goes
 follows a helix about the screw axis. Under decoupled interpolation the frame's origin goes straight, so the
 result depends on *where the frame was attached*: put the origin somewhere else on the same body
 and you get another motion. ScLERP does not care: interpolating $T_0X$ and $T_1X$ and undoing $X$ gives the same
-motion for every body-fixed offset $X$, and moving the fixed frame does not change it either. The two
+motion for every body-fixed offset $X$. The two
 agree only when the screw axis passes through the frame's origin $p_0$ (or when there is no rotation).
 
 **Dual quaternions** make ScLERP cheap. A pose $T = (R, p)$ is the unit dual quaternion
