@@ -221,7 +221,9 @@ axes parallel ($\alpha = 0$) and the cylindroid collapses into a plane of parall
         self.phi = self.slider("φ: member cos φ A + sin φ B (°)", 0.0, 180.0, 1.0, 30.0)
         self.show_recip = self.checkbox("reciprocal wrenches", False, hint="a basis of the reciprocal system")
         self.values = self.readout()
-        self.generators = ScrewAxesView(self.scene, self.name("generators"), 2, length=4.0, names=["A", "B"])
+        self.generators = ScrewAxesView(
+            self.scene, self.name("generators"), 2, length=4.0, thickness=0.025, names=["A", "B"]
+        )
         self.member = ScrewAxisView(self.scene, self.name("member"), name="V(φ)", length=3.0)
         self.surface = self.scene.add_line_segments(
             self.name("surface"),
@@ -237,6 +239,7 @@ axes parallel ($\alpha = 0$) and the cylindroid collapses into a plane of parall
                 self.name(f"reciprocal{i}"),
                 length=3.0,
                 arrow_length=0.4,
+                thickness=0.02,
                 units=("N", "N·m", "m"),
                 magnitude_names=("|f|", "|m|"),
                 labels=False,
