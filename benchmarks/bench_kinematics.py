@@ -2,7 +2,8 @@
 
 For each N, the batched call gets all N configurations at once; the loop calls the function once per
 configuration (timed over the first min(N, 1000) of them, since its cost per configuration does not
-depend on N). Each figure is the best of several repeats, so it reflects the code, not the neighbours.
+depend on N). Each figure is CPU time of this process (time.process_time, which counts every thread),
+the best of several rounds: other jobs sharing the machine then slow the wall clock but not the figures.
 """
 
 from __future__ import annotations
@@ -24,19 +25,22 @@ TARGETS = {
 }
 
 
-def best_seconds(fn, budget: float = 0.15, repeats: int = 5) -> float:
-    """Best wall time of one call of fn, over `repeats` rounds of about `budget` seconds each."""
+def best_seconds(fn, budget: float = 0.3, round_time: float = 0.0) -> float:
+    """Best CPU time of one call of fn over many short rounds (about `round_time` each, `budget` in all):
+    short rounds are often not interrupted, and the best one is the cost of the code itself."""
+    clock = time.process_time
     fn()
-    start = time.perf_counter()
+    start = clock()
     fn()
-    once = max(time.perf_counter() - start, 1e-7)
-    calls = max(1, int(budget / repeats / once))
+    once = max(clock() - start, 1e-6)
+    calls = max(1, int(round_time / once))
+    rounds = max(5, int(budget / (calls * once)))
     best = float("inf")
-    for _ in range(repeats):
-        start = time.perf_counter()
+    for _ in range(rounds):
+        start = clock()
         for _ in range(calls):
             fn()
-        best = min(best, (time.perf_counter() - start) / calls)
+        best = min(best, (clock() - start) / calls)
     return best
 
 
@@ -72,7 +76,7 @@ def table():
                 for x in few:
                     fn(x)
 
-            looped = best_seconds(loop, repeats=3) / len(few) * 1e6
+            looped = best_seconds(loop, budget=0.5) / len(few) * 1e6
             target = TARGETS.get((op, N))
             verdict = "" if target is None else f"≤ {target:g}: {'met' if batched <= target else 'NOT met'}"
             by_op.setdefault(op, []).append([op, N, batched, looped, looped / batched, verdict])

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 ORTHONORMAL_TOL = 1e-6
@@ -20,10 +22,13 @@ def as_array(x, name: str, tail: tuple[int | None, ...] = ()) -> np.ndarray:
     except (TypeError, ValueError) as exc:
         raise ValueError(f"{name} must be numeric, got {type(x).__name__}: {exc}") from None
     k = len(tail)
-    if a.ndim < k or any(t is not None and s != t for s, t in zip(a.shape[a.ndim - k :], tail)):
+    shape = a.shape[a.ndim - k :] if k else ()
+    if a.ndim < k or (shape != tail and any(t is not None and s != t for s, t in zip(shape, tail))):
         want = ", ".join("n" if t is None else str(t) for t in tail)
         raise ValueError(f"{name} must have shape (..., {want}), got {a.shape}")
-    if not np.isfinite(a).all():
+    # for a few values a Python loop is cheaper than a numpy reduction
+    finite = all(map(math.isfinite, a.ravel().tolist())) if a.size <= 64 else np.isfinite(a).all()
+    if not finite:
         raise ValueError(f"{name} contains non-finite values (nan or inf)")
     return a
 

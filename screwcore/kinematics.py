@@ -8,15 +8,123 @@ from typing import NamedTuple
 import numpy as np
 
 from ._checks import as_array, as_transform
-from .se3 import _apply_adjoint, _compose, _exp_rp, _log_rp
+from .se3 import _apply_adjoint, _exp_rp, _log_rp
+from .so3 import _cross, _matvec, _norm, _sin_versin, _skew
 
 
-def _screws_theta(S, theta, name: str):
-    S = as_array(S, name, (6,))
-    if S.ndim != 2:
-        raise ValueError(f"{name} must have shape (n, 6), got {S.shape}")
-    theta = as_array(theta, "theta", (S.shape[0],)) if S.shape[0] else as_array(theta, "theta", (0,))
-    return S, theta
+class _Screws(NamedTuple):
+    """Constants of a screw list S (n, 6), so that exp([S_i]θ_i) = Σ_k c_k X_ik with
+    c = (1, sin t, 1 - cos t, t - sin t), t = scale_i θ_i and, for Ŝ = S_i/scale_i,
+    X_i = (I, [Ŝ], [Ŝ]², [Ŝ]³ + [Ŝ])  (Modern Robotics eq. 3.88 for |ω̂| = 1; for ω = 0 it is I + θ[S])."""
+
+    S: np.ndarray  # (n, 6)
+    scale: np.ndarray  # (n,): |ω_i|, or 1 for a prismatic joint
+    X: np.ndarray  # (n, 4, 16): the four X_ik, flattened
+    WV: np.ndarray  # (n, 4, 2): columns (ω_i, 0) and (v_i, 0), so that T @ WV = (Rω_i, Rv_i)
+    X_diag: np.ndarray | None  # (4n, 16n): X as one block-diagonal matrix (for n ≤ 16)
+
+
+_TABLES: dict = {}  # (shape, bytes of S) -> _Screws; a hot loop with one robot builds its table once
+_TABLES_MAX = 64
+_BLOCK = 1024  # configurations per pass: temporaries stay in cache and every BLAS call small enough
+# to run on one thread (OpenBLAS threads a product of m·n·k ≥ 262144, and threads fare badly on a busy machine)
+_I4 = np.eye(4)
+
+
+def _build_screws(S: np.ndarray) -> _Screws:
+    n = S.shape[0]
+    k = _norm(S[:, :3])
+    scale = np.where(k > 1e-150, k, 1.0)  # ω = 0: a prismatic joint
+    U = S / scale[:, None]
+    X1 = np.zeros((n, 4, 4))
+    X1[:, :3, :3], X1[:, :3, 3] = _skew(U[:, :3]), U[:, 3:]
+    X2 = X1 @ X1
+    X = np.stack([np.broadcast_to(np.eye(4), X1.shape), X1, X2, X2 @ X1 + X1], axis=1)
+    WV = np.zeros((n, 4, 2))
+    WV[:, :3, 0], WV[:, :3, 1] = S[:, :3], S[:, 3:]
+    X = X.reshape(n, 4, 16)
+    X_diag = None
+    if n <= 16:
+        X_diag = np.zeros((n, 4, n, 16))
+        for i in range(n):
+            X_diag[i, :, i, :] = X[i]
+        X_diag = X_diag.reshape(4 * n, 16 * n)
+    return _Screws(S, scale, X, WV, X_diag)
+
+
+def _screws(S, name: str) -> _Screws:
+    """The validated screw list S (n, 6) with its constants (cached by value)."""
+    try:
+        a = np.asarray(S, dtype=np.float64)
+        key = (a.shape, a.tobytes())
+    except (TypeError, ValueError):
+        key = None
+    table = _TABLES.get(key)
+    if table is None:
+        S = as_array(S, name, (6,))
+        if S.ndim != 2:
+            raise ValueError(f"{name} must have shape (n, 6), got {S.shape}")
+        table = _build_screws(S.copy())
+        if key is not None:
+            if len(_TABLES) >= _TABLES_MAX:
+                _TABLES.clear()
+            _TABLES[key] = table
+    return table
+
+
+def _exps(table: _Screws, theta: np.ndarray) -> np.ndarray:
+    """exp([S_i]θ_i) of every joint, joint-major: (n, B, 4, 4) for theta (B, n)."""
+    t = theta.T * table.scale[:, None]
+    s, vers = _sin_versin(t)
+    c = np.empty(t.shape + (4,))
+    c[..., 0], c[..., 1], c[..., 2] = 1.0, s, vers
+    np.subtract(t, s, out=c[..., 3])
+    if t.shape[1] == 1 and table.X_diag is not None:  # one configuration: a single product
+        return (c.reshape(1, -1) @ table.X_diag).reshape(t.shape + (4, 4))
+    return (c @ table.X).reshape(t.shape + (4, 4))
+
+
+def _product(E: np.ndarray) -> np.ndarray:
+    """E[0] @ E[1] @ ⋯ @ E[n-1] for E (n, B, 4, 4): (B, 4, 4)."""
+    if E.shape[1] == 1:  # one configuration: ndarray.dot is the cheapest call for a single 4 × 4
+        T = E[0, 0]
+        for Ei in E[1:, 0]:
+            T = T.dot(Ei)
+        return T[None]
+    T = E[0]
+    for Ei in E[1:]:
+        T = T @ Ei
+    return T
+
+
+def _prefixes(E: np.ndarray, upto: int) -> np.ndarray:
+    """P[i] = E[0] @ ⋯ @ E[i-1] (P[0] = I) for i < upto: (upto, B, 4, 4)."""
+    P = np.empty((upto,) + E.shape[1:])
+    P[0] = _I4
+    if upto > 1:
+        P[1] = E[0]
+    for i in range(2, upto):
+        if E.shape[1] == 1:
+            np.dot(P[i - 1, 0], E[i - 1, 0], out=P[i, 0])
+        else:
+            np.matmul(P[i - 1], E[i - 1], out=P[i])
+    return P
+
+
+def _columns(table: _Screws, P: np.ndarray) -> np.ndarray:
+    """Column i = Ad_{P_i} S_i = (Rω_i, Rv_i + p × Rω_i) with (R, p) of P_i: (B, 6, n)."""
+    n, B = P.shape[:2]
+    Y = (P.reshape(n, 4 * B, 4) @ table.WV).reshape(n, B, 4, 2)
+    Rw, Rv, p = Y[:, :, :3, 0], Y[:, :, :3, 1], P[:, :, :3, 3]
+    J = np.empty((B, 6, n))
+    Jt = J.transpose(2, 0, 1)
+    Jt[..., :3] = Rw
+    np.add(Rv, _cross(p, Rw), out=Jt[..., 3:])
+    return J
+
+
+def _identity(batch: tuple) -> np.ndarray:
+    return np.broadcast_to(_I4, batch + (4, 4)).copy()
 
 
 def _joint_exps(S: np.ndarray, theta: np.ndarray):
@@ -29,73 +137,112 @@ def _space_product(R, p, upto: int):
     Ra, pa = np.broadcast_to(np.eye(3), R.shape[:-3] + (3, 3)), np.zeros(p.shape[:-2] + (3,))
     yield Ra, pa
     for i in range(upto):
-        pa = pa + np.einsum("...ij,...j->...i", Ra, p[..., i, :])
+        pa = pa + _matvec(Ra, p[..., i, :])
         Ra = Ra @ R[..., i, :, :]
         yield Ra, pa
 
 
-def _times_M(R, p, M):
-    return R @ M[..., :3, :3], np.einsum("...ij,...j->...i", R, M[..., :3, 3]) + p
+def _blocks(theta: np.ndarray, n: int):
+    """theta flattened to (B, n) and the slices of at most _BLOCK configurations covering it."""
+    flat = theta.reshape(-1, n)
+    if flat.shape[0] <= _BLOCK:
+        return flat, [slice(None)]
+    return flat, [slice(i, i + _BLOCK) for i in range(0, flat.shape[0], _BLOCK)]
+
+
+def _poses(table: _Screws, theta: np.ndarray, M: np.ndarray | None, body: bool) -> np.ndarray:
+    """exp([S_1]θ_1) ⋯ exp([S_n]θ_n), times M on the right (space) or left (body) when M is one (4, 4)."""
+    n = table.S.shape[0]
+    flat, blocks = _blocks(theta, n)
+    T = np.empty((flat.shape[0], 4, 4))
+    for b in blocks:
+        P = _product(_exps(table, flat[b])) if n else _identity(flat[b].shape[:1])
+        if M is not None:
+            P = (P.reshape(-1, 4) @ M).reshape(-1, 4, 4) if not body else M @ P
+        T[b] = P
+    return T.reshape(theta.shape[:-1] + (4, 4))
 
 
 def fk_space(M, S, theta) -> np.ndarray:
     """T(θ) = exp([S_1]θ_1) ⋯ exp([S_n]θ_n) M."""
     M = as_transform(M, "M")
-    S, theta = _screws_theta(S, theta, "S")
-    R, p = _joint_exps(S, theta)
-    *_, (Ra, pa) = _space_product(R, p, S.shape[0])
-    return _compose(*_times_M(Ra, pa, M))
+    table = _screws(S, "S")
+    theta = as_array(theta, "theta", (table.S.shape[0],))
+    if M.ndim == 2:
+        return _poses(table, theta, M, body=False)
+    return _poses(table, theta, None, body=False) @ M
 
 
 def fk_body(M, B, theta) -> np.ndarray:
     """T(θ) = M exp([B_1]θ_1) ⋯ exp([B_n]θ_n)."""
     M = as_transform(M, "M")
-    B, theta = _screws_theta(B, theta, "B")
-    R, p = _joint_exps(B, theta)
-    *_, (Ra, pa) = _space_product(R, p, B.shape[0])
-    Rm = np.broadcast_to(M[..., :3, :3], Ra.shape)
-    return _compose(Rm @ Ra, np.einsum("...ij,...j->...i", Rm, pa) + M[..., :3, 3])
+    table = _screws(B, "B")
+    theta = as_array(theta, "theta", (table.S.shape[0],))
+    if M.ndim == 2:
+        return _poses(table, theta, M, body=True)
+    return M @ _poses(table, theta, None, body=True)
 
 
-def _space_jacobian(S, R, p):
-    n = S.shape[0]
-    if n == 0:
-        return np.zeros(R.shape[:-3] + (6, 0))
-    return np.stack([_apply_adjoint(Ra, pa, S[i]) for i, (Ra, pa) in enumerate(_space_product(R, p, n - 1))], -1)
+def _jacobian(table: _Screws, theta: np.ndarray, T: np.ndarray | None = None, M=None) -> np.ndarray:
+    """(B, 6, n) columns Ad_{P_i} S_i, blockwise; also fills T (B, 4, 4) with the full product (times a
+    single M on the right, if given) when T is given."""
+    n = table.S.shape[0]
+    flat, blocks = _blocks(theta, n)
+    J = np.empty((flat.shape[0], 6, n))
+    for b in blocks:
+        P = _prefixes(_exps(table, flat[b]), n + (T is not None))
+        J[b] = _columns(table, P[:n])
+        if T is not None:
+            T[b] = P[n] if M is None else (P[n].reshape(-1, 4) @ M).reshape(-1, 4, 4)
+    return J
 
 
 def jacobian_space(S, theta) -> np.ndarray:
     """J_s(θ), shape (..., 6, n): column i = Ad_{exp([S_1]θ_1)⋯exp([S_{i-1}]θ_{i-1})} S_i."""
-    S, theta = _screws_theta(S, theta, "S")
-    return _space_jacobian(S, *_joint_exps(S, theta))
+    table = _screws(S, "S")
+    n = table.S.shape[0]
+    theta = as_array(theta, "theta", (n,))
+    if n == 0:
+        return np.zeros(theta.shape[:-1] + (6, 0))
+    return _jacobian(table, theta).reshape(theta.shape[:-1] + (6, n))
 
 
 def jacobian_body(B, theta) -> np.ndarray:
     """J_b(θ), shape (..., 6, n): column i = Ad_{exp(-[B_n]θ_n)⋯exp(-[B_{i+1}]θ_{i+1})} B_i."""
-    B, theta = _screws_theta(B, theta, "B")
-    return _space_jacobian(B[::-1], *_joint_exps(-B[::-1], theta[..., ::-1]))[..., ::-1]
+    table = _screws(B, "B")
+    n = table.S.shape[0]
+    theta = as_array(theta, "theta", (n,))
+    if n == 0:
+        return np.zeros(theta.shape[:-1] + (6, 0))
+    reverse = _screws(table.S[::-1], "B")
+    J = _jacobian(reverse, -theta[..., ::-1])
+    return J[..., ::-1].reshape(theta.shape[:-1] + (6, n))
 
 
 def fk_jacobian_space(M, S, theta) -> tuple[np.ndarray, np.ndarray]:
     """fk_space and jacobian_space in one pass over the joint exponentials."""
     M = as_transform(M, "M")
-    S, theta = _screws_theta(S, theta, "S")
-    n = S.shape[0]
-    R, p = _joint_exps(S, theta)
-    cols = []
-    for i, (Ra, pa) in enumerate(_space_product(R, p, n)):
-        if i < n:
-            cols.append(_apply_adjoint(Ra, pa, S[i]))
-    J = np.stack(cols, axis=-1) if cols else np.zeros(theta.shape[:-1] + (6, 0))
-    return _compose(*_times_M(Ra, pa, M)), J
+    table = _screws(S, "S")
+    n = table.S.shape[0]
+    theta = as_array(theta, "theta", (n,))
+    batch = theta.shape[:-1]
+    if n == 0:
+        return _identity(batch) @ M, np.zeros(batch + (6, 0))
+    T = np.empty((int(np.prod(batch)), 4, 4))
+    if M.ndim == 2:
+        J = _jacobian(table, theta, T, M)
+        return T.reshape(batch + (4, 4)), J.reshape(batch + (6, n))
+    J = _jacobian(table, theta, T)
+    return T.reshape(batch + (4, 4)) @ M, J.reshape(batch + (6, n))
 
 
 def jacobian_tool(M, S, theta) -> np.ndarray:
     """(ω, ṗ) of the end-effector origin in space axes: rows (J_s,ω ; J_s,v − [p] J_s,ω), p = tool position."""
     T, J = fk_jacobian_space(M, S, theta)
-    p = T[..., :3, 3]
-    lin = J[..., 3:, :] - np.cross(p[..., None, :], np.swapaxes(J[..., :3, :], -1, -2)).swapaxes(-1, -2)
-    return np.concatenate([J[..., :3, :], lin], axis=-2)
+    p = T[..., None, :3, 3]
+    Jw = np.swapaxes(J[..., :3, :], -1, -2)
+    lin = J[..., 3:, :] - np.swapaxes(_cross(p, Jw), -1, -2)
+    return np.concatenate(np.broadcast_arrays(J[..., :3, :], lin), axis=-2)
 
 
 class IKResult(NamedTuple):
@@ -132,7 +279,8 @@ def _ik(fk_twist, T_target, theta0, eomg, ev, max_iterations, damping, max_step)
 
 def _ik_inputs(S, M, T_target, theta0, name):
     M = as_transform(M, "M")
-    S, theta0 = _screws_theta(S, theta0, name)
+    S = _screws(S, name).S
+    theta0 = as_array(theta0, "theta", (S.shape[0],))
     T_target = as_transform(T_target, "T_target")
     shape = np.broadcast_shapes(theta0.shape[:-1], T_target.shape[:-2])
     return S, M, np.broadcast_to(T_target, shape + (4, 4)), np.broadcast_to(theta0, shape + theta0.shape[-1:])
@@ -165,7 +313,7 @@ def ik_body(B, M, T_target, theta0, eomg=1e-10, ev=1e-10, max_iterations=100, da
 def _error_twist(T, T_target):
     Rt = np.swapaxes(T[..., :3, :3], -1, -2)
     R = Rt @ T_target[..., :3, :3]
-    p = np.einsum("...ij,...j->...i", Rt, T_target[..., :3, 3] - T[..., :3, 3])
+    p = _matvec(Rt, T_target[..., :3, 3] - T[..., :3, 3])
     return _log_rp(R, p)
 
 

@@ -76,9 +76,13 @@ def _series(t2: np.ndarray, coeffs: tuple[float, ...]) -> np.ndarray:
 
 
 def _sin_versin(theta: np.ndarray):
-    """sinθ and 1 - cosθ from u = tan(θ/2): sinθ = 2u/(1 + u²), 1 - cosθ = u sinθ.
+    """sinθ and 1 - cosθ, accurate for every θ.
 
-    Accurate for every θ (no cancellation near 0) and one transcendental call instead of two."""
+    For many angles both come from one np.tan, several times faster per element than np.sin:
+    u = tan(θ/2), sinθ = 2u/(1 + u²), 1 - cosθ = u sinθ (no cancellation near 0). For a few angles
+    the fewer calls of np.sin and np.cos win; there 1 - cosθ is accurate to ε in absolute terms."""
+    if theta.size <= 64:
+        return np.sin(theta), 1.0 - np.cos(theta)
     u = np.tan(0.5 * theta)
     s = (u + u) / (1.0 + u * u)
     return s, u * s
