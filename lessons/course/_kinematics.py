@@ -29,6 +29,14 @@ def angle_tex(theta: float) -> str:
     return sign + (top if d == 1 else f"{top}/{d}")
 
 
+def sci_tex(x: float) -> str:
+    """A small non-negative number as LaTeX: 4.4\\times10^{-16} (0 for exactly 0)."""
+    if x == 0:
+        return "0"
+    m, e = f"{x:.1e}".split("e")
+    return f"{m}\\times10^{{{int(e)}}}"
+
+
 def angles_tex(thetas) -> str:
     return "(" + ", ".join(angle_tex(float(t)) for t in thetas) + ")"
 

@@ -9,7 +9,16 @@ import numpy as np
 import screwcore as sc
 from app.primitives import ChainView, FrameView, ScrewAxesView
 from lessons import params as rp
-from lessons.course._kinematics import QUARTERS, UR5_SCALE, angle_tex, angles_tex, planar_3r, planar_3r_dh, ur5_dh
+from lessons.course._kinematics import (
+    QUARTERS,
+    UR5_SCALE,
+    angle_tex,
+    angles_tex,
+    planar_3r,
+    planar_3r_dh,
+    sci_tex,
+    ur5_dh,
+)
 from lessons.exercise import Exercise
 from lessons.latexfmt import TWIST, XYZ, mat, num, vec
 from lessons.lesson import Lesson
@@ -264,6 +273,6 @@ drawn {scale}× enlarged.
                 T_dh = dh_fk(m["table"], theta)
                 self.show(
                     self.values,
-                    f"$T = e^{{[S_1]\\theta_1}}\\cdots e^{{[S_{n}]\\theta_{n}}}M = {mat(state.T, 3)}$  \n"
-                    f"DH product: $\\max|A_1\\cdots A_{n} - T| = {np.abs(T_dh - state.T).max():.1e}$",
+                    f"POE: $T(\\theta) = {mat(state.T, 2)}$  \n"
+                    f"DH: $\\max|A_1\\cdots A_{n} - T| = {sci_tex(np.abs(T_dh - state.T).max())}$",
                 )

@@ -218,7 +218,7 @@ draw $V_b$'s numbers as if they were $\{s\}$ coordinates: a different screw, unl
         self.show(
             self.values,
             f"$T_{{sb}} = {mat(T_sb, 2)}$  \n"
-            f"$V_s = {vec(V_s, 3)}$, $h = {num(sc.pitch(V_s), 3)}$  \n"
-            f"$V_b = \\mathrm{{Ad}}_{{T_{{bs}}}}V_s = {vec(V_b, 3)}$, $h = {num(sc.pitch(V_b), 3)}$  \n"
+            f"$V_s = {vec(V_s, 2)}$, pitch ${num(sc.pitch(V_s), 3)}$  \n"
+            f"$V_b = \\mathrm{{Ad}}_{{T_{{bs}}}}V_s = {vec(V_b, 2)}$, pitch ${num(sc.pitch(V_b), 3)}$  \n"
             f"$|\\omega_s| = {num(np.linalg.norm(V_s[:3]), 3)}$, $|\\omega_b| = {num(np.linalg.norm(V_b[:3]), 3)}$",
         )
