@@ -158,6 +158,11 @@ def scale(c, x):
     return [c * v for v in x]
 
 
+def _snap(a: np.ndarray) -> np.ndarray:
+    """a with rounding residue (|a_k| ≤ 1e-15·max(1, |a|)) set to exact zero."""
+    return np.where(np.abs(a) <= 1e-15 * max(1.0, np.abs(a).max(initial=0.0)), 0.0, a)
+
+
 class Model:
     """The constants of a chain as Python floats, with ZERO where the model has exact zeros.
 
@@ -168,27 +173,33 @@ class Model:
 
     def __init__(self, A: np.ndarray, w: np.ndarray, coef: np.ndarray, G: np.ndarray, tip: np.ndarray):
         self.n = A.shape[0]
-        self.A = known_constants(A.tolist())
+        self.A = known_constants(_snap(A).tolist())
         self.w = w.tolist()
-        self.coef = known_constants(coef.tolist())  # (n, 12, 4): R00..R22, p0..p2 by basis (1, θ, sin, cos)
+        self.coef = known_constants(_snap(coef).tolist())  # (n, 12, 4): R00..R22, p0..p2 by basis (1, θ, sin, cos)
         self.G = known_constants(G.tolist())
         # G_i = [[I, 0], [0, m·1]]: frame {i} is at the centre of mass
         self.com_frame = [not G_i[:3, 3:].any() and (G_i[3:, 3:] == G_i[3, 3] * np.eye(3)).all() for G_i in G]
         self.tip = (known_constants(tip[:3, :3].reshape(9).tolist()), known_constants(tip[:3, 3].tolist()))  # T_{n+1,n}
 
-    def transforms(self, theta, sin, cos):
-        """[T_{i,i-1}(θ_i)] as (R, p) component lists."""
+    def bases(self, theta, sin, cos):
+        """[(1, θ_i, sin(w_i θ_i), cos(w_i θ_i))]: all that T_{i,i-1}(θ_i) depends on."""
         out = []
         for i in range(self.n):
             w = self.w[i]
             if w == 0.0:
-                basis = (ONE, theta[i], ZERO, ZERO)
+                out.append((ONE, theta[i], ZERO, ZERO))
             else:
                 x = theta[i] if w == 1.0 else w * theta[i]
-                basis = (ONE, theta[i], sin(x), cos(x))
-            e = [dot(c, basis) for c in self.coef[i]]
-            out.append((e[:9], e[9:]))
+                out.append((ONE, theta[i], sin(x), cos(x)))
         return out
+
+    def transform(self, i: int, bases):
+        """T_{i,i-1}(θ_i) as (R, p) component lists: link i's frame from the one before it
+        (links counted from 0, the base before link 0; i = n gives the end-effector's T_{n+1,n})."""
+        if i == self.n:
+            return self.tip
+        e = [dot(c, bases[i]) for c in self.coef[i]]
+        return e[:9], e[9:]
 
 
 def functions(scalar: bool):
@@ -196,53 +207,61 @@ def functions(scalar: bool):
     return (math.sin, math.cos, math.sqrt) if scalar else (np.sin, np.cos, np.sqrt)
 
 
-def rnea(k: Model, T, dtheta, ddtheta, gravity, f_tip):
+def link_wrench(k: Model, i: int, V, dV):
+    """G_i V̇_i + {V_i, G_i V_i}: the wrench that moves link i (Newton–Euler in its frame)."""
+    G = k.G[i]
+    P = matvec(G, V)
+    if k.com_frame[i]:  # {V, P} with l = m v, so that v × l = 0
+        bracket = cross(V[:3], P[:3]) + cross(V[:3], P[3:])
+    else:
+        bracket = coadjoint_bracket(V, P)
+    return vadd(matvec(G, dV), bracket)
+
+
+def rnea(k: Model, bases, dtheta, ddtheta, gravity, f_tip):
     """τ by recursive Newton–Euler in the link frames (Modern Robotics §8.3.2):
 
     V_i = Ad_{T_{i,i-1}} V_{i-1} + A_i θ̇_i,   V̇_i = Ad_{T_{i,i-1}} V̇_{i-1} + [V_i, A_i] θ̇_i + A_i θ̈_i,
     F_i = Ad_{T_{i+1,i}}ᵀ F_{i+1} + G_i V̇_i + {V_i, G_i V_i},   τ_i = A_iᵀ F_i,
     with V_0 = 0, V̇_0 = (0, -g), F_{n+1} = f_tip. Pass ZERO components for a zero θ̇, θ̈, g or f_tip.
+    Only the link wrenches are kept between the passes, and the transforms are evaluated twice:
+    fewer live arrays is faster than fewer operations here.
     """
     n = k.n
-    V, dV = [], []
-    Vp, dVp = ZEROS6, [ZERO, ZERO, ZERO] + [-x for x in gravity]
+    W = []
+    V, dV = ZEROS6, [ZERO, ZERO, ZERO] + [-x for x in gravity]
     for i in range(n):
+        T = k.transform(i, bases)
         a = scale(dtheta[i], k.A[i])
-        X = adjoint(T[i], Vp)
-        Vp = vadd(X, a)
+        X = adjoint(T, V)
+        V = vadd(X, a)
         # [V_i, A_i θ̇_i] = [Ad V_{i-1}, A_i θ̇_i]
-        dVp = vadd(vadd(adjoint(T[i], dVp), lie_bracket(X, a)), scale(ddtheta[i], k.A[i]))
-        V.append(Vp)
-        dV.append(dVp)
+        dV = vadd(vadd(adjoint(T, dV), lie_bracket(X, a)), scale(ddtheta[i], k.A[i]))
+        W.append(link_wrench(k, i, V, dV))
     tau = [ZERO] * n
     F = f_tip
     for i in range(n - 1, -1, -1):
-        F = adjoint_t(k.tip if i == n - 1 else T[i + 1], F)
-        G = k.G[i]
-        P = matvec(G, V[i])
-        if k.com_frame[i]:  # {V, P} with l = m v, so that v × l = 0
-            bracket = cross(V[i][:3], P[:3]) + cross(V[i][:3], P[3:])
-        else:
-            bracket = coadjoint_bracket(V[i], P)
-        F = vadd(vadd(F, matvec(G, dV[i])), bracket)
+        F = vadd(adjoint_t(k.transform(i + 1, bases), F), W[i])
+        W[i] = None
         tau[i] = dot(k.A[i], F)
     return tau
 
 
-def mass_matrix(k: Model, T):
+def mass_matrix(k: Model, bases):
     """M(θ) column by column: column j is τ for θ̈ = e_j, θ̇ = 0, g = 0. Only rows i ≥ j are
     computed (V̇_i = 0 for i < j, V̇_j = A_j); the rest follows from symmetry."""
     n = k.n
+    T = [k.transform(i, bases) for i in range(n)]
     M = [[ZERO] * n for _ in range(n)]
     for j in range(n):
-        dV = {j: k.A[j]}
+        dV = k.A[j]
+        W = {j: matvec(k.G[j], dV)}
         for i in range(j + 1, n):
-            dV[i] = adjoint(T[i], dV[i - 1])
+            dV = adjoint(T[i], dV)
+            W[i] = matvec(k.G[i], dV)
         F = ZEROS6
         for i in range(n - 1, j - 1, -1):
-            if i < n - 1:
-                F = adjoint_t(T[i + 1], F)
-            F = vadd(F, matvec(k.G[i], dV[i]))
+            F = W[i] if i == n - 1 else vadd(adjoint_t(T[i + 1], F), W[i])
             M[i][j] = M[j][i] = dot(k.A[i], F)
     return M
 

@@ -55,38 +55,39 @@ def _evaluate(chain: Chain, kernel, out_shape: tuple[int, ...], **inputs):
         return np.array(rows, dtype=np.float64).reshape(batch + out_shape)
     for name, a in arrays.items():
         if a is not None and a.ndim > 1:
-            args[name] = list(np.ascontiguousarray(np.broadcast_to(a, batch + a.shape[-1:]).reshape(N, -1).T))
+            flat = np.broadcast_to(a, batch + a.shape[-1:]).reshape(N, -1)
+            args[name] = [flat[:, j] for j in range(flat.shape[1])]  # strided views: no copy
     out = kernel(k, False, **args)
-    result = np.empty(out_shape + (N,))
+    result = np.empty((N,) + out_shape)
     for idx in np.ndindex(*out_shape):
         c = out
         for i in idx:
             c = c[i]
-        result[idx] = c
-    return np.moveaxis(result, -1, 0).reshape(batch + out_shape)
+        result[(slice(None),) + idx] = c
+    return result.reshape(batch + out_shape)
 
 
-def _transforms(k, scalar, theta):
+def _bases(k, scalar, theta):
     sin, cos, _ = K.functions(scalar)
-    return k.transforms(theta, sin, cos)
+    return k.bases(theta, sin, cos)
 
 
 def _id_kernel(k, scalar, theta, dtheta, ddtheta, gravity, f_tip):
-    return K.rnea(k, _transforms(k, scalar, theta), dtheta, ddtheta, gravity, f_tip)
+    return K.rnea(k, _bases(k, scalar, theta), dtheta, ddtheta, gravity, f_tip)
 
 
 def _mass_kernel(k, scalar, theta):
-    return K.mass_matrix(k, _transforms(k, scalar, theta))
+    return K.mass_matrix(k, _bases(k, scalar, theta))
 
 
 def _fd_kernel(k, scalar, theta, dtheta, tau, gravity, f_tip):
-    T = _transforms(k, scalar, theta)
+    T = _bases(k, scalar, theta)
     h = K.rnea(k, T, dtheta, [K.ZERO] * k.n, gravity, f_tip)
     return K.cholesky_solve(K.mass_matrix(k, T), [t - x for t, x in zip(tau, h)], K.functions(scalar)[2])
 
 
 def _ke_kernel(k, scalar, theta, dtheta):
-    M = K.mass_matrix(k, _transforms(k, scalar, theta))
+    M = K.mass_matrix(k, _bases(k, scalar, theta))
     return [0.5 * K.dot(dtheta, K.matvec(M, dtheta))]
 
 
