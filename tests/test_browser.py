@@ -29,8 +29,8 @@ from browser_util import (
 pytestmark = pytest.mark.browser
 
 SHOTS = ROOT / "docs" / "screenshots"
-MOVE = 0.1  # how far the key presses move the joint (rad or m)
-MAX_PRESSES = 12
+MOVE = 0.06  # how far the key presses move the joint (rad or m)
+MAX_PRESSES = 8
 LOCAL = ("http://127.0.0.1:", "ws://127.0.0.1:", "data:", "blob:")
 
 SLIDERS_JS = """
@@ -98,10 +98,10 @@ def test_robot_view_renders_and_follows_a_joint_slider(browser):
         page.goto(url)
         page.wait_for_selector('[role="slider"]', timeout=120_000)
         before = wait_stable(page)
-        timings["first stable picture"] = time.monotonic() - t0
+        timings["first stable picture"] = round(time.monotonic() - t0, 1)
         close_notifications(page)
         page.screenshot(path=str(SHOTS / "robot_ur5.png"))
-        timings["screenshot"] = time.monotonic() - t0
+        timings["screenshot"] = round(time.monotonic() - t0, 1)
 
         joint = joint_slider(page)
         thumb = page.locator(f'[id="{joint["uuid"]}"] [role="slider"]')
@@ -115,12 +115,12 @@ def test_robot_view_renders_and_follows_a_joint_slider(browser):
             page.keyboard.press(key)
         target = joint["now"] + sign * presses * step
         wait_value(page, joint["uuid"], lambda v: abs(v - target) < 0.5 * step)
-        timings["slider moved"] = time.monotonic() - t0
+        timings["slider moved"] = round(time.monotonic() - t0, 1)
         moved = sliders(page)[joint["label"]]
         assert float(moved["shown"]) == pytest.approx(target, abs=0.5 * step), (joint, moved)
 
         after = wait_stable(page)
-        timings["after the slider"] = time.monotonic() - t0
+        timings["after the slider"] = round(time.monotonic() - t0, 1)
         page.screenshot(path=str(SHOTS / "robot_ur5_moved.png"))
         change = changed_fraction(before, after)
         assert change > 0.002, (
@@ -132,7 +132,7 @@ def test_robot_view_renders_and_follows_a_joint_slider(browser):
         assert not watch.outside(LOCAL), f"requests outside 127.0.0.1: {watch.outside(LOCAL)}"
         assert any(u.startswith("ws://127.0.0.1:") for u in watch.requests), watch.requests
         page.context.close()
-    print("browser timings (s):", {k: round(v, 1) for k, v in timings.items()})
+    print(f"robot view: {presses} key presses, {change:.2%} of the view changed; timings (s):", timings)
 
 
 def lesson_ids() -> list[str]:
@@ -162,12 +162,14 @@ def test_lesson_page_shows_rendered_math(browser):
         page, watch = new_page(browser)
         page.goto(url)
         page.wait_for_selector("math", state="attached", timeout=120_000)
-        boxes = page.eval_on_selector_all(
+        found = page.eval_on_selector_all(
             "math",
-            "els => els.map(e => { const r = e.getBoundingClientRect(); return [r.width, r.height]; })",
+            "els => els.map(e => { const r = e.getBoundingClientRect();"
+            " return [r.width, r.height, getComputedStyle(e).display]; })",
         )
-        rendered = [b for b in boxes if b[0] > 1 and b[1] > 1]
-        assert rendered, f"{len(boxes)} <math> elements in lesson {lesson!r}, none with a size"
+        # Chromium lays out MathML it renders as display "inline math" / "block math" (not as unknown inline text)
+        rendered = [f for f in found if f[0] > 1 and f[1] > 1 and "math" in f[2]]
+        assert rendered, f"lesson {lesson!r}: no rendered <math> among {found[:5]} ({len(found)} elements)"
         close_notifications(page)
         page.screenshot(path=str(SHOTS / f"lesson_{lesson}.png"))
         assert not watch.errors, watch.errors
