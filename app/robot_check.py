@@ -18,7 +18,7 @@ def check_robot(
     out = out or sys.stdout
     err = err or sys.stderr
     try:
-        robot = sc.load_robot(path_or_name, base_link=base_link, tip_link=tip_link, meshes=False)
+        robot = sc.load_robot(path_or_name, base_link=base_link, tip_link=tip_link)
     except Exception as exc:  # a RobotFileError normally; anything else is still one line, not a traceback
         msg = " ".join(str(exc).split()) or type(exc).__name__
         print(f"screwlab: cannot load robot {path_or_name!r}: {msg}", file=err)

@@ -237,7 +237,8 @@ def test_check_urdf_with_base_and_tip(capsys):
 
 def test_check_reports_loader_warnings(capsys):
     code, out, _ = run_check(capsys, DATA / "arm_pkg" / "urdf" / "arm3.urdf")
-    assert code == 0 and "missing.stl" not in out  # --check skips meshes
+    assert code == 0 and "warning: " in out and "link 'link3': mesh 'package://arm_pkg/meshes/missing.stl'" in out
+    assert "[load]" in out
 
 
 def test_check_example_without_package(capsys, monkeypatch):
