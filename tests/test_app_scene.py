@@ -4,6 +4,7 @@ controls driven by assigning .value, assertions on the scene nodes the page drew
 from __future__ import annotations
 
 import math
+import time
 
 import numpy as np
 import pytest
@@ -387,3 +388,26 @@ def test_prismatic_joint_robot(app, tab, tmp_path):
     arrows = np.asarray(node(tab, p, "chain", "screws", "arrows").points, dtype=float)
     d = arrows[1, 1] - arrows[1, 0]
     assert np.allclose(d / np.linalg.norm(d), [1, 0, 0], atol=TOL)
+
+
+def test_robot_menu_opens_another_robot(app, tab):
+    p = app.open(tab, "robot", robot="ur5")
+    assert p.robot_menu.value == "ur5"
+    p.robot_menu.value = "planar_3r"
+    q = app.page(tab)
+    assert q is not p and q.robot.dof == 3 and p.closed
+    assert tab.scene.get_handle_by_name(p.name("chain", "screws", "label5")) is None
+
+
+def test_play_advances_theta_and_pause_stops_it(app, tab):
+    p = app.open(tab, "playground")
+    start = p.theta.value
+    p.toggle_play()
+    wait_for(lambda: p.theta.value > start + 0.1)
+    p.toggle_play()
+    time.sleep(0.2)
+    held = p.theta.value
+    time.sleep(0.3)
+    assert p.theta.value == held
+    body = node(tab, p, "motion", "motion", "body")
+    assert np.allclose(body.position, [0, 0, 0.1 * held], atol=TOL)  # default pitch 0.1 about z through 0

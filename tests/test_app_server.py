@@ -88,20 +88,21 @@ def test_two_tabs_have_their_own_state(make_app):
     assert "0.1 m/rad" in c2.scene.get_handle_by_name(p2.name("axis", "label0")).text
 
 
-def test_rapid_slider_updates_leave_the_latest_picture(make_app):
+def test_rapid_slider_updates_leave_the_latest_picture(make_app, monkeypatch):
     app = make_app("robot", robot="ur5")
     b, c = app.tab()
     p = app.page(c)
+    calls = []
+    real_update = p.update
+    monkeypatch.setattr(p, "update", lambda: (real_update(), calls.append(1)))
     values = np.linspace(-1.0, 1.0, 40)
-    for v in values:
+    for v in values:  # as fast as a browser can send them; viser runs the callbacks on its thread pool
         b.set_gui(p.joint_sliders[1], float(v))
+    wait_for(lambda: len(calls) == len(values), timeout=30)
     theta = np.zeros(6)
     theta[1] = values[-1]
-    target = sc.fk_space(UR5_M, UR5_S, theta)[:3, 3]
     ee = c.scene.get_handle_by_name(p.name("chain", "ee"))
-    wait_for(lambda: p.joint_sliders[1].value == pytest.approx(values[-1]))
-    time.sleep(0.3)  # let any late callback finish: it must not leave a stale pose
-    assert np.allclose(ee.position, target, atol=1e-5)
+    assert np.allclose(ee.position, sc.fk_space(UR5_M, UR5_S, theta)[:3, 3], atol=1e-5)
 
 
 class _Boom(Page):
