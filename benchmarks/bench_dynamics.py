@@ -2,8 +2,10 @@
 
 For each N, the batched call gets all N configurations at once; the loop calls the function once per
 configuration (timed over the first min(N, 200) of them, since its cost per configuration does not
-depend on N). Each figure is the best of several repeats. Run: python3 -m benchmarks dynamics
-(or python3 benchmarks/bench_dynamics.py).
+depend on N). Times are CPU time of this process (time.process_time: the code is single-threaded, so
+on an idle machine this equals wall time, and on a shared one it leaves out the neighbours' time
+slices), the best of several repeats. Run: python3 -m benchmarks dynamics (or
+python3 benchmarks/bench_dynamics.py).
 """
 
 from __future__ import annotations
@@ -25,18 +27,18 @@ TARGETS = {("inverse_dynamics", 10_000): 1.5}  # (operation, N) -> target in µs
 
 
 def best_seconds(fn, budget: float = 0.3, repeats: int = 5) -> float:
-    """Best wall time of one call of fn, over `repeats` rounds of about `budget` seconds in all."""
+    """Best CPU time of one call of fn, over `repeats` rounds of about `budget` seconds in all."""
     fn()
-    start = time.perf_counter()
+    start = time.process_time()
     fn()
-    once = max(time.perf_counter() - start, 1e-7)
+    once = max(time.process_time() - start, 1e-6)
     calls = max(1, int(budget / repeats / once))
     best = float("inf")
     for _ in range(repeats):
-        start = time.perf_counter()
+        start = time.process_time()
         for _ in range(calls):
             fn()
-        best = min(best, (time.perf_counter() - start) / calls)
+        best = min(best, (time.process_time() - start) / calls)
     return best
 
 
@@ -68,7 +70,7 @@ def table():
             verdict = "" if target is None else f"≤ {target:g}: {'met' if batched <= target else 'NOT met'}"
             by_op.setdefault(op, []).append([op, N, batched, looped, looped / batched, verdict])
     rows = [row for op_rows in by_op.values() for row in op_rows]
-    title = "screwcore dynamics, UR5 (Modern Robotics' inertial parameters): µs per configuration"
+    title = "screwcore dynamics, UR5 (Modern Robotics' inertial parameters): CPU µs per configuration"
     header = ["operation", "N", "batched µs", "loop µs", "speed-up", "target (batched µs)"]
     return title, header, rows
 

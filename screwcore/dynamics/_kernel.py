@@ -108,6 +108,27 @@ def dot(a, b):
     return out
 
 
+def sparse(row) -> tuple:
+    """The (k, c) pairs of the non-zero entries of a constant row (ZERO entries dropped)."""
+    return tuple((k, c) for k, c in enumerate(row) if c is not ZERO)
+
+
+def sdot(terms, x):
+    """Σ c·x_k over the (k, c) pairs of a sparse constant row."""
+    out, owned = ZERO, False
+    for k, c in terms:
+        t = c * x[k]
+        if t is ZERO:
+            continue
+        if owned:
+            out += t
+        elif out is ZERO:
+            out, owned = t, t is not x[k]
+        else:
+            out, owned = out + t, True
+    return out
+
+
 def cross(a, b):
     return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
 
@@ -151,7 +172,8 @@ def coadjoint_bracket(V, P):
 
 
 def matvec(G, x):
-    return [dot(row, x) for row in G]
+    """G x for G given as sparse rows."""
+    return [sdot(row, x) for row in G]
 
 
 def scale(c, x):
@@ -175,8 +197,10 @@ class Model:
         self.n = A.shape[0]
         self.A = known_constants(_snap(A).tolist())
         self.w = w.tolist()
-        self.coef = known_constants(_snap(coef).tolist())  # (n, 12, 4): R00..R22, p0..p2 by basis (1, θ, sin, cos)
-        self.G = known_constants(G.tolist())
+        # T_{i,i-1} entries R00..R22, p0..p2 as sparse rows over the basis (1, θ, sin, cos)
+        self.coef = [[sparse(e) for e in c] for c in known_constants(_snap(coef).tolist())]
+        self.G = [[sparse(row) for row in Gi] for Gi in known_constants(G.tolist())]
+        self.A_terms = [sparse(a) for a in self.A]
         # G_i = [[I, 0], [0, m·1]]: frame {i} is at the centre of mass
         self.com_frame = [not G_i[:3, 3:].any() and (G_i[3:, 3:] == G_i[3, 3] * np.eye(3)).all() for G_i in G]
         self.tip = (known_constants(tip[:3, :3].reshape(9).tolist()), known_constants(tip[:3, 3].tolist()))  # T_{n+1,n}
@@ -198,7 +222,7 @@ class Model:
         (links counted from 0, the base before link 0; i = n gives the end-effector's T_{n+1,n})."""
         if i == self.n:
             return self.tip
-        e = [dot(c, bases[i]) for c in self.coef[i]]
+        e = [sdot(c, bases[i]) for c in self.coef[i]]
         return e[:9], e[9:]
 
 
@@ -243,7 +267,7 @@ def rnea(k: Model, bases, dtheta, ddtheta, gravity, f_tip):
     for i in range(n - 1, -1, -1):
         F = vadd(adjoint_t(k.transform(i + 1, bases), F), W[i])
         W[i] = None
-        tau[i] = dot(k.A[i], F)
+        tau[i] = sdot(k.A_terms[i], F)
     return tau
 
 
@@ -262,7 +286,7 @@ def mass_matrix(k: Model, bases):
         F = ZEROS6
         for i in range(n - 1, j - 1, -1):
             F = W[i] if i == n - 1 else vadd(adjoint_t(T[i + 1], F), W[i])
-            M[i][j] = M[j][i] = dot(k.A[i], F)
+            M[i][j] = M[j][i] = sdot(k.A_terms[i], F)
     return M
 
 
