@@ -156,6 +156,7 @@ __all__ += ["CONTACT_MODELS", "Closure", "contact_wrenches", "force_closure", "f
 
 from .dynamics import (  # noqa: E402
     Chain,
+    LinkWrenches,
     Trajectory,
     body_wrench,
     coadjoint_bracket,
@@ -165,6 +166,7 @@ from .dynamics import (  # noqa: E402
     gravity_forces,
     inverse_dynamics,
     kinetic_energy,
+    link_wrenches,
     mass_matrix,
     momentum,
     planar_3r_chain,

@@ -1,6 +1,7 @@
 """Dynamics in screw form: spatial inertia, the Newton–Euler equation, serial-chain dynamics, simulation."""
 
 from .chain import Chain
+from .fixed_frame import LinkWrenches, link_wrenches
 from .inertia import body_wrench, coadjoint_bracket, momentum, spatial_inertia
 from .models import planar_3r_chain, ur5_chain
 from .newton_euler import (
@@ -17,6 +18,7 @@ from .simulation import Trajectory, simulate
 
 __all__ = [
     "Chain",
+    "LinkWrenches",
     "Trajectory",
     "body_wrench",
     "coadjoint_bracket",
@@ -26,6 +28,7 @@ __all__ = [
     "gravity_forces",
     "inverse_dynamics",
     "kinetic_energy",
+    "link_wrenches",
     "mass_matrix",
     "momentum",
     "planar_3r_chain",
