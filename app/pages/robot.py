@@ -13,7 +13,7 @@ from screwcore import geometry
 
 from ..page import Page, register_page
 from ..primitives import ChainState, ChainView, ScrewAxisView, VelocityFieldView, style
-from ..primitives.chain import robot_size
+from ..primitives.chain import chain_state, robot_size
 
 DEFAULT_RANGE = {"revolute": math.pi, "prismatic": 1.0}  # slider half-range for an unlimited joint
 
@@ -115,7 +115,8 @@ class RobotView(Page):
                 self.show_ellipsoid = gui.add_checkbox("velocity ellipsoid", True)
                 self.show_twist_axis = gui.add_checkbox("end-effector twist axis", True)
                 self.show_field = gui.add_checkbox("velocity field of V_s", True)
-                self.field_extent = gui.add_slider("field extent (m)", 0.1, 2.0, 0.05, round(0.6 * self.size, 2))
+                top = max(2.0, round(2 * self.size, 1))
+                self.field_extent = gui.add_slider("field extent (m)", 0.1, top, 0.05, round(0.6 * self.size, 2))
                 self.field_density = gui.add_slider("field points per side", 2, 16, 1, int(field_density))
 
     def shipped_key(self) -> str | None:
@@ -156,8 +157,6 @@ class RobotView(Page):
 
     def compute(self) -> RobotState:
         """Everything from screwcore for the sliders' current values (draws nothing)."""
-        from ..primitives.chain import chain_state
-
         chain = chain_state(self.robot, self.theta, body=self.chain.mode == "body")
         rates = self.rates
         V = geometry.twist_from_rates(chain.J_s, rates)
