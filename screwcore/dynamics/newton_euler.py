@@ -88,7 +88,7 @@ def _fd_kernel(k, scalar, theta, dtheta, tau, gravity, f_tip):
 
 def _ke_kernel(k, scalar, theta, dtheta):
     M = K.mass_matrix(k, _bases(k, scalar, theta))
-    return [0.5 * K.dot(dtheta, K.matvec(M, dtheta))]
+    return [0.5 * K.dot(dtheta, [K.dot(row, dtheta) for row in M])]
 
 
 def inverse_dynamics(chain, theta, dtheta, ddtheta, gravity=GRAVITY, f_tip=None) -> np.ndarray:
