@@ -84,3 +84,30 @@ def test_ur5_dh_table_matches_its_poe_model(q):
     np.testing.assert_allclose(F[-1], sc.load_robot("ur5").fk(q), atol=1e-9)
     batch = dh_frames(table, np.stack([q, -q]))
     np.testing.assert_allclose(batch[0], F, atol=1e-12)
+
+
+@settings(max_examples=30, deadline=None)
+@given(vec(6, 3.0), st.floats(0.2, 5.0))
+def test_scaled_robot_is_the_same_arm_k_times_larger(q, k):
+    ur5 = sc.load_robot("ur5")
+    big = ur5.scaled(k)
+    T, Tk = ur5.fk(q), big.fk(q)
+    np.testing.assert_allclose(Tk[:3, :3], T[:3, :3], atol=1e-9)
+    np.testing.assert_allclose(Tk[:3, 3], k * T[:3, 3], atol=1e-9)
+    np.testing.assert_allclose(big.frames(q)[..., :3, 3], k * ur5.frames(q)[..., :3, 3], atol=1e-9)
+
+
+def test_scaled_prismatic_joint_slides_k_times_further():
+    S = [[0, 0, 1, 0, 0, 0], [0, 0, 0, 1, 0, 0]]  # a hinge at the origin, then a slide along x
+    M = np.eye(4)
+    M[0, 3] = 1.0
+    frames = np.tile(np.eye(4), (3, 1, 1))
+    frames[2] = M
+    arm = sc.Robot("RP", S, M, ["r", "p"], ["revolute", "prismatic"], [[-3, 3], [0, 0.5]], frames)
+    big = arm.scaled(2.0)
+    np.testing.assert_allclose(big.limits[1], [0, 1.0])
+    T = big.fk([math.pi / 2, 0.6])  # the slide of 0.6 is 0.3 on the original
+    np.testing.assert_allclose(T[:3, 3], [0, 2 * (1 + 0.3), 0], atol=1e-12)
+    for bad in (0, -1.0, math.inf, "2"):
+        with pytest.raises(ValueError, match="factor"):
+            arm.scaled(bad)

@@ -223,34 +223,36 @@ drawn {scale}× enlarged.
             ("UR5", sc.load_robot("ur5"), ur5_dh(), UR5_SCALE),
         ):
             slug = key.replace(" ", "_")
-            root = self.scene.add_frame(self.name(slug), show_axes=False, scale=scale)
+            drawn = robot.scaled(scale)  # the readouts use `robot`; only the picture is enlarged
             n = robot.dof
-            size = 0.2 * float(np.abs(robot.home[:3, 3]).max())
+            extent = float(np.abs(drawn.home[:3, 3]).max())
             self.models[key] = {
-                "root": root,
+                "root": self.scene.add_frame(self.name(slug), show_axes=False),
                 "robot": robot,
+                "drawn": drawn,
+                "scale": scale,
                 "table": table,
-                "chain": ChainView(self.scene, self.name(slug, "chain"), robot),
+                "chain": ChainView(self.scene, self.name(slug, "chain"), drawn),
                 "home_screws": ScrewAxesView(
                     self.scene,
                     self.name(slug, "home_screws"),
                     n,
                     names=[f"S{i + 1}" for i in range(n)],
-                    length=0.6 * float(np.abs(robot.home[:3, 3]).max()),
-                    arrow_length=size,
-                    thickness=0.008 * float(np.abs(robot.home[:3, 3]).max()),
+                    length=0.6 * extent,
+                    arrow_length=0.2 * extent,
+                    thickness=0.008 * extent,
                 ),
-                "home": FrameView(self.scene, self.name(slug, "home"), "M (home)", axes_length=size),
+                "home": FrameView(self.scene, self.name(slug, "home"), "M (home)", axes_length=0.2 * extent),
                 "dh": [
-                    FrameView(self.scene, self.name(slug, f"dh{i}"), f"DH {i}", axes_length=0.6 * size)
+                    FrameView(self.scene, self.name(slug, f"dh{i}"), f"DH {i}", axes_length=0.12 * extent)
                     for i in range(n + 1)
                 ],
             }
         for m in self.models.values():
-            m["home"].update(m["robot"].home)
+            d = m["drawn"]
+            m["home"].update(d.home)
             m["chain"].ellipsoid_visible = False  # manipulability comes in lesson 9
-            r = m["robot"]
-            m["home_screws"].update(sc.screw_axis(r.screws), anchors=r.link_frames[: r.dof, :3, 3])
+            m["home_screws"].update(sc.screw_axis(d.screws), anchors=d.link_frames[: d.dof, :3, 3])
 
     def update(self):
         """Both arms are kept up to date (the hidden one too), so switching robots shows the current θ."""
@@ -262,17 +264,20 @@ drawn {scale}× enlarged.
             m["root"].visible = k == key
             n = m["robot"].dof
             theta = np.radians([s.value for s in self.joints[:n]])
-            state = m["chain"].update(theta)
+            m["chain"].update(theta)
             m["chain"].screws_visible = mode.startswith("now")
             m["home_screws"].visible = mode.startswith("at home")
             m["home"].visible = bool(self.home_shown.value)
-            for view, F in zip(m["dh"], dh_frames(m["table"], theta)):
+            frames = dh_frames(m["table"], theta)
+            frames[..., :3, 3] *= m["scale"]  # placed in the enlarged picture
+            for view, F in zip(m["dh"], frames):
                 view.update(F)
                 view.visible = bool(self.dh_shown.value)
             if k == key:
+                T = m["robot"].fk(theta)
                 T_dh = dh_fk(m["table"], theta)
                 self.show(
                     self.values,
-                    f"POE: $T(\\theta) = {mat(state.T, 2)}$  \n"
-                    f"DH: $\\max|A_1\\cdots A_{n} - T| = {sci_tex(np.abs(T_dh - state.T).max())}$",
+                    f"POE: $T(\\theta) = {mat(T, 2)}$  \n"
+                    f"DH: $\\max|A_1\\cdots A_{n} - T| = {sci_tex(np.abs(T_dh - T).max())}$",
                 )

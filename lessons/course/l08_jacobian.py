@@ -183,11 +183,13 @@ the twist's screw is then that joint's column. The UR5 is drawn {scale}× enlarg
             ("UR5", sc.load_robot("ur5"), UR5_SCALE),
         ):
             slug = key.replace(" ", "_")
-            extent = float(np.abs(robot.home[:3, 3]).max())
+            drawn = robot.scaled(scale)  # the readouts use `robot`; only the picture is enlarged
+            extent = float(np.abs(drawn.home[:3, 3]).max())
             self.models[key] = {
-                "root": self.scene.add_frame(self.name(slug), show_axes=False, scale=scale),
+                "root": self.scene.add_frame(self.name(slug), show_axes=False),
                 "robot": robot,
-                "chain": ChainView(self.scene, self.name(slug, "chain"), robot),
+                "drawn": drawn,
+                "chain": ChainView(self.scene, self.name(slug, "chain"), drawn),
                 "twist_axis": ScrewAxisView(
                     self.scene,
                     self.name(slug, "V"),
@@ -202,35 +204,40 @@ the twist's screw is then that joint's column. The UR5 is drawn {scale}× enlarg
             self.models[key]["chain"].ellipsoid_visible = False  # manipulability comes in lesson 9
 
     def update(self):
-        """Both arms are kept up to date (the hidden one too), so switching robots shows the current θ, θ̇."""
+        """Both arms are kept up to date (the hidden one too), so switching robots shows the current θ, θ̇.
+        The picture uses the drawn (possibly enlarged) arm; the readout the real one."""
         key = self.robot_choice.value
         mode = "space" if self.mode.value.startswith("space") else "body"
         for i in range(6):
             self.joints[i].visible = self.rates[i].visible = i < self.models[key]["robot"].dof
         for k, m in self.models.items():
             m["root"].visible = k == key
-            robot, n = m["robot"], m["robot"].dof
+            robot, drawn, n = m["robot"], m["drawn"], m["robot"].dof
             if m["chain"].mode != mode:
                 m["chain"].set_mode(mode)
             theta0 = np.radians([s.value for s in self.joints[:n]])
             rates = np.array([s.value for s in self.rates[:n]])
             ts = np.linspace(0.0, self.duration, 61)
-            m["path"].update(robot.fk(theta0 + ts[:, None] * rates)[:, :3, 3])
-            state = m["chain"].update(theta0 + self.t * self.duration * rates)
-            V_s = geometry.twist_from_rates(state.J_s, rates)
-            p = state.T[:3, 3]
-            moving = bool(np.any(V_s))
+            m["path"].update(drawn.fk(theta0 + ts[:, None] * rates)[:, :3, 3])
+            theta = theta0 + self.t * self.duration * rates
+            state = m["chain"].update(theta)
+            V_drawn = geometry.twist_from_rates(state.J_s, rates)
+            p_drawn = state.T[:3, 3]
+            moving = bool(np.any(V_drawn))
             m["twist_axis"].visible = moving
             if moving:
-                m["twist_axis"].update(sc.screw_axis(V_s), anchor=p)
-            m["twist"].update(V_s, reference=p)
+                m["twist_axis"].update(sc.screw_axis(V_drawn), anchor=p_drawn)
+            m["twist"].update(V_drawn, reference=p_drawn)
             if k == key:
-                J = state.J_s if mode == "space" else state.J_b
-                V = V_s if mode == "space" else geometry.twist_from_rates(state.J_b, rates)
+                T, J_s = robot.fk_jacobian(theta)
+                J = J_s if mode == "space" else sc.jacobian_body(robot.body_screws, theta)
+                V_s = geometry.twist_from_rates(J_s, rates)
+                V = geometry.twist_from_rates(J, rates)
                 name = "s" if mode == "space" else "b"
+                p = T[:3, 3]
                 self.show(
                     self.values,
                     f"$J_{name}(\\theta) = {mat(J, 2)}$  \n"
-                    f"$V_{name} = J_{name}\\dot\\theta = {vec(V, 3)}$  \n"
+                    f"$V_{name} = J_{name}\\dot\\theta = {vec(V, 2)}$  \n"
                     f"tool at $p = {vec(p, 3)}$ m, moving at $\\dot p = {vec(sc.point_velocity(V_s, p), 3)}$ m/s",
                 )

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -105,6 +106,36 @@ class Robot:
 
     def clip(self, theta) -> np.ndarray:
         return np.clip(theta, self.limits[:, 0], self.limits[:, 1])
+
+    def scaled(self, factor: float) -> Robot:
+        """The same robot with every length multiplied by `factor` (> 0), e.g. to draw a small arm larger:
+        revolute screws (ω, k·v), M and the link frames at k times their positions, prismatic limits × k
+        (prismatic screws (0, v̂) stay). Then fk(θ') has k times the translation of the original at θ, where
+        θ' is θ with prismatic values × k. Meshes and reference_fk are not carried over."""
+        k = float(factor) if isinstance(factor, int | float | np.floating) else math.nan
+        if not (math.isfinite(k) and k > 0):
+            raise ValueError(f"factor must be a positive finite number, got {factor!r}")
+        prismatic = np.array([t == "prismatic" for t in self.joint_types], dtype=bool)
+        screws = self.screws.copy()
+        screws[~prismatic, 3:] *= k
+        home, frames, limits = self.home.copy(), self.link_frames.copy(), self.limits.copy()
+        home[:3, 3] *= k
+        frames[:, :3, 3] *= k
+        limits[prismatic] *= k
+        return Robot(
+            name=f"{self.name} (×{k:g})",
+            screws=screws,
+            home=home,
+            joint_names=list(self.joint_names),
+            joint_types=list(self.joint_types),
+            limits=limits,
+            link_frames=frames,
+            source=self.source,
+            path=self.path,
+            warnings=list(self.warnings),
+            continuous=list(self.continuous),
+            link_names=list(self.link_names),
+        )
 
 
 def axis_points(screws: np.ndarray) -> np.ndarray:
