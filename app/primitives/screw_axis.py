@@ -62,6 +62,7 @@ class ScrewAxesView:
             scene.add_label(f"{prefix}/label{i}", "", font_screen_scale=0.8, visible=labels) for i in range(count)
         ]
         self.axes: ScrewAxis | None = None
+        self.highlight: dict[int, tuple[int, int, int]] = {}  # axis index -> colour drawn instead of its pitch class
         self.put = style.Assigner()
 
     @property
@@ -98,7 +99,7 @@ class ScrewAxesView:
         lines[translation] = anchor[translation, None, :]  # no line for a pure translation
         start = np.where(translation[:, None], anchor, centre)
         arrows = np.stack([start, start + direction * self.arrow_length], axis=1)
-        colors = np.array([style.pitch_color(h) for h in pitch], dtype=np.uint8)
+        colors = np.array([self.highlight.get(i, style.pitch_color(h)) for i, h in enumerate(pitch)], dtype=np.uint8)
         label_at = np.where(translation[:, None], arrows[:, 1], centre + half)
         put = self.put
         put(self.lines, "points", lines)
