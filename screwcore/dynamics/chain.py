@@ -54,6 +54,10 @@ class Chain:
 
     The home pose M is the product of link_frames; frame {i} at θ is
     exp([S_1]θ_1)⋯exp([S_i]θ_i) M_{0,i} with M_{0,i} = M_{0,1}⋯M_{i-1,i}.
+
+    Attributes: screws, link_frames, link_inertias (read-only copies of the input), home (M),
+    com_frames (n, 4, 4): M_{0,i}; link_screws (n, 6): A_i = Ad_{M_{0,i}⁻¹} S_i, joint i's screw
+    in frame {i}; masses (n,); centers_of_mass (n, 3) in each frame {i}.
     """
 
     def __init__(self, screws, link_frames, link_inertias):
@@ -75,8 +79,8 @@ class Chain:
                 raise ValueError(f"link_inertias[{i}] is not positive semidefinite (or is zero)")
         if np.any(np.linalg.norm(S, axis=1) == 0):
             raise ValueError("screws contains a zero screw")
-        self.screws, self.link_frames, self.link_inertias = S, Ml, G
-        for a in (S, Ml, G):
+        self.screws, self.link_frames, self.link_inertias = S.copy(), Ml.copy(), G.copy()
+        for a in (self.screws, self.link_frames, self.link_inertias):
             a.flags.writeable = False
 
         com = [Ml[0]]

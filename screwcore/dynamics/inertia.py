@@ -1,7 +1,8 @@
 """Spatial inertia of one rigid body, its momentum, the co-adjoint bracket and the Newton–Euler equation.
 
-Twists V = (ω, v) and wrenches W = (m, f) are written in one frame fixed to nothing in particular:
-the body frame, the fixed frame, any frame, as long as V, N and W share it.
+V, N and W must share one frame. In a frame fixed to the body N is constant; in the fixed frame
+N = Ad_{T⁻¹}ᵀ G Ad_{T⁻¹} changes as the body moves (T its pose, G its inertia in its own frame) and
+V is its spatial twist: N V̇ + {V, N V} = W holds in both.
 """
 
 from __future__ import annotations
