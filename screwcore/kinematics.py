@@ -3,6 +3,7 @@ manipulability and statics. S (space) and B (body) screws have shape (n, 6); the
 
 from __future__ import annotations
 
+import math
 from typing import NamedTuple
 
 import numpy as np
@@ -29,6 +30,9 @@ _TABLES_MAX = 64
 _BLOCK = 1024  # configurations per pass: temporaries stay in cache and every BLAS call small enough
 # to run on one thread (OpenBLAS threads a product of m·n·k ≥ 262144, and threads fare badly on a busy machine)
 _I4 = np.eye(4)
+_EPS = np.zeros((9, 3))  # (p ⊗ w).reshape(9) @ _EPS = p × w
+for _a, _b, _c in ((0, 1, 2), (1, 2, 0), (2, 0, 1)):
+    _EPS[3 * _b + _c, _a], _EPS[3 * _c + _b, _a] = 1.0, -1.0
 
 
 def _build_screws(S: np.ndarray) -> _Screws:
@@ -74,14 +78,18 @@ def _screws(S, name: str) -> _Screws:
 
 def _exps(table: _Screws, theta: np.ndarray) -> np.ndarray:
     """exp([S_i]θ_i) of every joint, joint-major: (n, B, 4, 4) for theta (B, n)."""
-    t = theta.T * table.scale[:, None]
+    if theta.shape[0] == 1 and table.X_diag is not None:  # one configuration: scalars, then a single product
+        c = []
+        for ti in (theta[0] * table.scale).tolist():
+            si = math.sin(ti)
+            c += (1.0, si, 1.0 - math.cos(ti), ti - si)
+        return (np.array(c) @ table.X_diag).reshape(-1, 1, 4, 4)
+    t = np.ascontiguousarray(theta.T) * table.scale[:, None]
     s, vers = _sin_versin(t)
-    c = np.empty(t.shape + (4,))
-    c[..., 0], c[..., 1], c[..., 2] = 1.0, s, vers
-    np.subtract(t, s, out=c[..., 3])
-    if t.shape[1] == 1 and table.X_diag is not None:  # one configuration: a single product
-        return (c.reshape(1, -1) @ table.X_diag).reshape(t.shape + (4, 4))
-    return (c @ table.X).reshape(t.shape + (4, 4))
+    c = np.empty((t.shape[0], 4, t.shape[1]))
+    c[:, 0], c[:, 1], c[:, 2] = 1.0, s, vers
+    np.subtract(t, s, out=c[:, 3])
+    return (np.swapaxes(c, 1, 2) @ table.X).reshape(t.shape + (4, 4))
 
 
 def _product(E: np.ndarray) -> np.ndarray:
@@ -103,10 +111,12 @@ def _prefixes(E: np.ndarray, upto: int) -> np.ndarray:
     P[0] = _I4
     if upto > 1:
         P[1] = E[0]
-    for i in range(2, upto):
-        if E.shape[1] == 1:
-            np.dot(P[i - 1, 0], E[i - 1, 0], out=P[i, 0])
-        else:
+    if E.shape[1] == 1:  # one configuration: np.dot on lists of 4 × 4 views
+        Pv, Ev = list(P[:, 0]), list(E[:, 0])
+        for i in range(2, upto):
+            np.dot(Pv[i - 1], Ev[i - 1], out=Pv[i])
+    else:
+        for i in range(2, upto):
             np.matmul(P[i - 1], E[i - 1], out=P[i])
     return P
 
@@ -114,12 +124,19 @@ def _prefixes(E: np.ndarray, upto: int) -> np.ndarray:
 def _columns(table: _Screws, P: np.ndarray) -> np.ndarray:
     """Column i = Ad_{P_i} S_i = (Rω_i, Rv_i + p × Rω_i) with (R, p) of P_i: (B, 6, n)."""
     n, B = P.shape[:2]
-    Y = (P.reshape(n, 4 * B, 4) @ table.WV).reshape(n, B, 4, 2)
-    Rw, Rv, p = Y[:, :, :3, 0], Y[:, :, :3, 1], P[:, :, :3, 3]
+    Y = (P.reshape(n, 4 * B, 4) @ table.WV).reshape(n, B, 4, 2)  # Rω_i and Rv_i
     J = np.empty((B, 6, n))
-    Jt = J.transpose(2, 0, 1)
-    Jt[..., :3] = Rw
-    np.add(Rv, _cross(p, Rw), out=Jt[..., 3:])
+    Jt = J.transpose(1, 2, 0)  # (6, n, B)
+    Jt[:3] = Y[:, :, :3, 0].transpose(2, 0, 1)
+    if B == 1:  # few calls: p × Rω = (p ⊗ Rω) contracted with the Levi-Civita symbol
+        p_x_Rw = (P[:, 0, :3, 3, None] * Y[:, 0, None, :3, 0]).reshape(n, 9) @ _EPS
+        np.add(Y[:, 0, :3, 1].T, p_x_Rw.T, out=Jt[3:, :, 0])
+        return J
+    w0, w1, w2 = Y[:, :, 0, 0], Y[:, :, 1, 0], Y[:, :, 2, 0]
+    p0, p1, p2 = P[:, :, 0, 3], P[:, :, 1, 3], P[:, :, 2, 3]
+    np.add(Y[:, :, 0, 1], p1 * w2 - p2 * w1, out=Jt[3])
+    np.add(Y[:, :, 1, 1], p2 * w0 - p0 * w2, out=Jt[4])
+    np.add(Y[:, :, 2, 1], p0 * w1 - p1 * w0, out=Jt[5])
     return J
 
 

@@ -55,15 +55,23 @@ _D_SERIES = (1 / 12, 1 / 720, 1 / 30240, 1 / 1209600)  # (1 - (θ/2)cot(θ/2))/�
 
 
 def _log_rp(R: np.ndarray, p: np.ndarray) -> np.ndarray:
+    """V = (ω, v) with v = (I - ½[ω] + D[ω]²) p = (1 - Dθ²) p - ½ ω × p + D (ω·p) ω, D = (1 - (θ/2)cot(θ/2))/θ²."""
     w, theta = _log_so3(R)
     safe = np.maximum(theta, _SMALL)  # the closed form is replaced below 0.1
     D = (1.0 - 0.5 * safe / np.tan(0.5 * safe)) / (safe * safe)
     small = theta < _SMALL
     if small.any():
         D = np.where(small, _series(theta * theta, _D_SERIES), D)
-    wxp = _cross(w, p)
-    v = p - 0.5 * wxp + D[..., None] * _cross(w, wxp)
-    return np.concatenate([w, v], axis=-1)
+    w0, w1, w2 = w[..., 0], w[..., 1], w[..., 2]
+    p0, p1, p2 = p[..., 0], p[..., 1], p[..., 2]
+    f = 1.0 - D * (theta * theta)
+    g = D * (w0 * p0 + w1 * p1 + w2 * p2)
+    V = np.empty(np.broadcast_shapes(w.shape, p.shape)[:-1] + (6,))
+    V[..., :3] = w
+    V[..., 3] = f * p0 - 0.5 * (w1 * p2 - w2 * p1) + g * w0
+    V[..., 4] = f * p1 - 0.5 * (w2 * p0 - w0 * p2) + g * w1
+    V[..., 5] = f * p2 - 0.5 * (w0 * p1 - w1 * p0) + g * w2
+    return V
 
 
 def log_se3(T) -> np.ndarray:

@@ -128,40 +128,44 @@ def exp_so3(w) -> np.ndarray:
     return _exp_so3(w, A, B, c)
 
 
+_FAR = -0.8  # cosθ below this (θ > 143°): the axis comes from the symmetric part of R
+
+
 def _log_so3(R: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Return (w, θ) with exp([w]) = R, |w| = θ ∈ [0, π].
 
     With a = unskew(R) = sinθ·n and cosθ = (tr R - 1)/2:
-    θ ≤ π/2: w = a θ/sinθ (θ/|a| is accurate down to θ = 0, where w = 0);
-    θ > π/2: Q = (R + Rᵀ)/2 - cosθ I = (1 - cosθ) n nᵀ, and n is the column k of Q with the largest
+    sinθ not small (cosθ ≥ -0.8): w = a θ/|a| (accurate down to θ = 0, where w = 0);
+    θ near π: Q = (R + Rᵀ)/2 - cosθ I = (1 - cosθ) n nᵀ, and n is the column k of Q with the largest
     diagonal divided by sqrt(Q_kk (1 - cosθ)), its sign that of a_k (positive when a_k is rounding noise).
     """
-    R00, R01, R02 = R[..., 0, 0], R[..., 0, 1], R[..., 0, 2]
-    R10, R11, R12 = R[..., 1, 0], R[..., 1, 1], R[..., 1, 2]
-    R20, R21, R22 = R[..., 2, 0], R[..., 2, 1], R[..., 2, 2]
-    a0, a1, a2 = 0.5 * (R21 - R12), 0.5 * (R02 - R20), 0.5 * (R10 - R01)
+    a0, a1, a2 = (
+        0.5 * (R[..., 2, 1] - R[..., 1, 2]),
+        0.5 * (R[..., 0, 2] - R[..., 2, 0]),
+        0.5 * (R[..., 1, 0] - R[..., 0, 1]),
+    )
     sin_t = np.sqrt(a0 * a0 + a1 * a1 + a2 * a2)
-    cos_t = 0.5 * (R00 + R11 + R22 - 1.0)
+    cos_t = 0.5 * (R[..., 0, 0] + R[..., 1, 1] + R[..., 2, 2] - 1.0)
     theta = np.arctan2(sin_t, cos_t)
-    far = cos_t < 0
-    # near: the vector a scaled by θ/sinθ
-    x0, x1, x2 = a0, a1, a2
     scale = theta / np.where(sin_t > 0, sin_t, 1.0)
-    if far.any():
-        d0, d1, d2 = R00 - cos_t, R11 - cos_t, R22 - cos_t
-        q01, q02, q12 = 0.5 * (R01 + R10), 0.5 * (R02 + R20), 0.5 * (R12 + R21)
-        k0 = (d0 >= d1) & (d0 >= d2)
-        k1 = ~k0 & (d1 >= d2)
-        dk = np.where(k0, d0, np.where(k1, d1, d2))
-        ak = np.where(k0, a0, np.where(k1, a1, a2))
-        sign = np.where(ak < -_PI_NOISE, -theta, theta)
-        x0 = np.where(far, np.where(k0, d0, np.where(k1, q01, q02)), a0)
-        x1 = np.where(far, np.where(k0, q01, np.where(k1, d1, q12)), a1)
-        x2 = np.where(far, np.where(k0, q02, np.where(k1, q12, d2)), a2)
-        scale = np.where(far, sign / np.sqrt(np.maximum(dk * (1.0 - cos_t), 1e-300)), scale)
     w = np.empty(R.shape[:-1])
-    w[..., 0], w[..., 1], w[..., 2] = x0 * scale, x1 * scale, x2 * scale
+    w[..., 0], w[..., 1], w[..., 2] = a0 * scale, a1 * scale, a2 * scale
+    far = cos_t < _FAR
+    if far.any():
+        w[far] = _axis_near_pi(R[far], cos_t[far], theta[far])
     return w, theta
+
+
+def _axis_near_pi(R: np.ndarray, cos_t: np.ndarray, theta: np.ndarray) -> np.ndarray:
+    """θ n for rotations (k, 3, 3) near θ = π, from the column of Q = (R + Rᵀ)/2 - cosθ I of largest diagonal."""
+    d = np.stack([R[:, 0, 0], R[:, 1, 1], R[:, 2, 2]], axis=-1) - cos_t[:, None]
+    k = np.argmax(d, axis=-1)
+    rows = np.arange(k.size)
+    col = 0.5 * (R[rows, :, k] + R[rows, k, :])  # column k of (R + Rᵀ)/2 …
+    col[rows, k] = d[rows, k]  # … with cosθ taken off its diagonal entry
+    ak = 0.5 * (R[rows, (k + 2) % 3, (k + 1) % 3] - R[rows, (k + 1) % 3, (k + 2) % 3])  # a_k = sinθ n_k
+    scale = np.where(ak < -_PI_NOISE, -theta, theta) / np.sqrt(np.maximum(d[rows, k] * (1.0 - cos_t), 1e-300))
+    return col * scale[:, None]
 
 
 def log_so3(R) -> np.ndarray:

@@ -251,6 +251,22 @@ def test_kinematics_broadcasts_over_theta(ur5, rng):
             np.testing.assert_allclose(sc.jacobian_body(B, theta)[i, j], sc.jacobian_body(B, theta[i, j]), atol=1e-15)
 
 
+def test_large_batches_are_processed_in_blocks_with_the_same_results(ur5, rng):
+    M, S = ur5
+    B = body_screws(M, S)
+    theta = rng.uniform(-3, 3, (2500, 6))  # more than one block of configurations
+    T, J = sc.fk_space(M, S, theta), sc.jacobian_space(S, theta)
+    T2, J2 = sc.fk_jacobian_space(M, S, theta)
+    Tb, Jb = sc.fk_body(M, B, theta), sc.jacobian_body(B, theta)
+    np.testing.assert_array_equal(T2, T)
+    np.testing.assert_array_equal(J2, J)
+    for k in (0, 1023, 1024, 2047, 2048, 2499):
+        np.testing.assert_allclose(T[k], poe(M, S, theta[k]), atol=1e-12)
+        np.testing.assert_allclose(J[k], sc.jacobian_space(S, theta[k]), atol=1e-14)
+        np.testing.assert_allclose(Tb[k], T[k], atol=1e-12)
+        np.testing.assert_allclose(Jb[k], sc.jacobian_body(B, theta[k]), atol=1e-14)
+
+
 def test_a_batched_M_broadcasts(ur5, rng):
     M, S = ur5
     Ms = np.stack([M, M @ sc.exp_se3(rng.normal(size=6))])
