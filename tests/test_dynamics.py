@@ -238,6 +238,9 @@ def test_inverse_dynamics_equals_the_reciprocity_derivation(rc, data):
     f_tip = data.draw(vec(6, 2.0))
     tau = sc.inverse_dynamics(rc.chain, theta, dtheta, ddtheta, g, f_tip)
     np.testing.assert_allclose(tau, reference_torques(rc, theta, dtheta, ddtheta, g, f_tip), rtol=1e-6, atol=1e-6)
+    # a batch runs on arrays rather than floats: same numbers
+    batch = sc.inverse_dynamics(rc.chain, np.stack([theta] * 4), dtheta, ddtheta, g, f_tip)
+    np.testing.assert_allclose(batch, np.broadcast_to(tau, batch.shape), rtol=1e-12, atol=1e-12)
 
 
 @given(random_chains(), st.data())
@@ -247,6 +250,8 @@ def test_forward_dynamics_inverts_inverse_dynamics(rc, data):
     f_tip = data.draw(st.sampled_from([None, np.array([0.1, -0.2, 0.3, 1.0, 2.0, -1.0])]))
     ddtheta = sc.forward_dynamics(rc.chain, theta, dtheta, tau, G0, f_tip)
     np.testing.assert_allclose(sc.inverse_dynamics(rc.chain, theta, dtheta, ddtheta, G0, f_tip), tau, atol=1e-8)
+    batch = sc.forward_dynamics(rc.chain, np.stack([theta] * 4), dtheta, tau, G0, f_tip)
+    np.testing.assert_allclose(batch, np.broadcast_to(ddtheta, batch.shape), rtol=1e-9, atol=1e-9)
 
 
 @given(random_chains(), st.data())
@@ -262,6 +267,7 @@ def test_mass_matrix_is_symmetric_positive_definite_and_sums_link_inertias(rc, d
         for i, Ni in enumerate(rc.fixed_inertias(theta))
     )
     np.testing.assert_allclose(M, ref, atol=1e-10)
+    np.testing.assert_allclose(sc.mass_matrix(rc.chain, np.stack([theta] * 4)), np.broadcast_to(M, (4,) + M.shape))
 
 
 @given(random_chains(), st.data())
