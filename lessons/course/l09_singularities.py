@@ -20,7 +20,7 @@ from screwcore.robots import singularity_report
 # The UR5's shoulder singularity with θ3 = −90°, θ4 = 0: the wrist point (where the axes of joints 5 and 6
 # meet) lies in the vertical plane through axis 1 parallel to axes 2–4, i.e. its x is 0 (θ1 = 0). With Modern
 # Robotics' dimensions x = L1 cos θ2 + L2 cos(θ2 + θ3) − H2 sin(θ2 + θ3 + θ4) = (L1 + H2) cos θ2 + L2 sin θ2
-# (θ3 = −90°, θ4 = 0), zero at θ2 = −atan((L1 + H2)/L2). tests/test_lessons_statics.py checks it is singular.
+# (θ3 = −90°, θ4 = 0), zero at θ2 = −atan((L1 + H2)/L2). tests/test_lessons_course_9_12.py checks it.
 SHOULDER_THETA2 = -math.degrees(math.atan2(0.425 + 0.095, 0.392))
 
 POSES = {
