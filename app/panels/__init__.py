@@ -1,0 +1,1 @@
+"""Panels: GUI text and groups of controls that pages share."""
