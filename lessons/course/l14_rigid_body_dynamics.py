@@ -1,0 +1,289 @@
+"""Lesson 14: rigid-body dynamics in screw form — spatial inertia, momentum and the Newton–Euler equation."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+import screwcore as sc
+from app.primitives import ScrewAxisView, WrenchView
+from lessons import params as rp
+from lessons import views
+from lessons.exercise import Exercise
+from lessons.latexfmt import WRENCH, mat, num, vec
+from lessons.lesson import Lesson
+
+MOMENTUM = ("J_x", "J_y", "J_z", "l_x", "l_y", "l_z")
+HEIGHT = 1.3  # m: the fixed frame of the scene sits this high above the floor grid
+L_SCALE, H_SCALE, F_SCALE = 0.15, 0.6, 0.04  # arrow lengths per kg·m/s, per kg·m²/s, per N
+
+
+def box_inertia(mass, dims) -> np.ndarray:
+    """I_c of a solid box with sides (a, b, h) along its own x, y, z: m/12 diag(b² + h², a² + h², a² + b²)."""
+    a, b, h = dims
+    return mass / 12.0 * np.diag([b * b + h * h, a * a + h * h, a * a + b * b])
+
+
+def _inertia_params(rng) -> dict:
+    return {
+        "m": rp.choice(rng, (1.0, 2.0, 3.0, 4.0)),
+        "I": rp.integers(rng, 1, 3),  # the diagonal of I_c
+        "c": rp.integers(rng, -2, 2, nonzero=True),
+    }
+
+
+def _given(p) -> str:
+    return (
+        f"A body of mass $m = {num(p['m'])}$ kg has its centre of mass at $c = {vec(p['c'])}$ m and, about the "
+        f"centre of mass, the inertia $I_c = {mat(np.diag(p['I']))}$ kg·m² (axes of the frame)."
+    )
+
+
+class InertiaAboutOrigin(Exercise):
+    key = "inertia-about-origin"
+    title = "The rotational block of N"
+
+    def params(self, rng):
+        return _inertia_params(rng)
+
+    def prompt(self, p):
+        return (
+            _given(p)
+            + " Write the upper-left $3\\times3$ block of its spatial inertia $N$ (the inertia about the origin)."
+        )
+
+    def answer(self, p):
+        return sc.spatial_inertia(p["m"], np.diag(p["I"]), p["c"])[:3, :3]
+
+    def hint(self, p):
+        return (
+            r"The parallel-axis theorem in matrix form: $I_c + m[c]^{\mathsf T}[c]$, and "
+            r"$[c]^{\mathsf T}[c] = |c|^2 I - c\,c^{\mathsf T}$."
+        )
+
+    def solution(self, p):
+        c = p["c"]
+        shift = float(c @ c) * np.eye(3) - np.outer(c, c)
+        return (
+            f"$|c|^2 = {num(c @ c)}$, so $[c]^{{\\mathsf T}}[c] = {mat(shift)}$ and "
+            f"$I_c + m[c]^{{\\mathsf T}}[c] = {mat(self.answer(p))}$."
+        )
+
+
+class Momentum(Exercise):
+    key = "momentum"
+    title = "Momentum P = N V"
+    labels = MOMENTUM
+
+    def params(self, rng):
+        p = _inertia_params(rng)
+        p["c"] = rp.integers(rng, -1, 1, nonzero=True)
+        p["V"] = rp.integers(rng, -2, 2, 6, nonzero=True)
+        return p
+
+    def prompt(self, p):
+        return _given(p) + (
+            f" It moves with the twist $V = (\\omega, v) = {vec(p['V'])}$ (frame coordinates). Find its momentum "
+            r"$P = N V = (J, l)$: the angular momentum about the origin and the linear momentum."
+        )
+
+    def answer(self, p):
+        return sc.momentum(sc.spatial_inertia(p["m"], np.diag(p["I"]), p["c"]), p["V"])
+
+    def hint(self, p):
+        return (
+            r"The centre of mass moves with $v_c = v + \omega\times c$, so $l = m\,v_c$; then "
+            r"$J = I_c\,\omega + c \times l$ (spin about the centre of mass plus the moment of $l$)."
+        )
+
+    def solution(self, p):
+        w, v, c = p["V"][:3], p["V"][3:], p["c"]
+        vc = v + np.cross(w, c)
+        P = self.answer(p)
+        return (
+            f"$v_c = {vec(v)} + {vec(w)}\\times{vec(c)} = {vec(vc)}$, $l = {vec(P[3:])}$; "
+            f"$I_c\\omega = {vec(np.diag(p['I']) @ w)}$, $c\\times l = {vec(np.cross(c, P[3:]))}$, "
+            f"so $P = {vec(P)}$."
+        )
+
+
+class GyroscopicWrench(Exercise):
+    key = "gyroscopic-wrench"
+    title = "The wrench on a spinning body"
+    labels = WRENCH
+
+    def params(self, rng):
+        return {
+            "m": rp.choice(rng, (1.0, 2.0, 3.0)),
+            "I": rp.integers(rng, 1, 4),
+            "w": rp.integers(rng, -2, 2, nonzero=True),
+            "v": rp.integers(rng, -1, 1),
+            "dV": rp.integers(rng, -1, 1, 6),
+        }
+
+    def prompt(self, p):
+        return (
+            f"In a frame at its centre of mass, a body has $m = {num(p['m'])}$ kg and principal inertia "
+            f"$I_c = {mat(np.diag(p['I']))}$ kg·m². Its twist is $V = ({vec(p['w'])[1:-1]}, {vec(p['v'])[1:-1]})$ "
+            f"and its twist acceleration $\\dot V = {vec(p['dV'])}$ (body frame). Which total wrench "
+            r"$W = N\dot V + \{V, NV\}$ acts on it?"
+        )
+
+    def answer(self, p):
+        N = sc.spatial_inertia(p["m"], np.diag(p["I"]))
+        return sc.body_wrench(N, np.concatenate([p["w"], p["v"]]), p["dV"])
+
+    def hint(self, p):
+        return (
+            r"With the origin at the centre of mass $N = \mathrm{diag}(I_c, m\,I)$, and "
+            r"$\{V, NV\} = (\omega\times I_c\omega + v\times m v,\ \omega\times m v)$; the term "
+            r"$v \times m v$ is zero."
+        )
+
+    def solution(self, p):
+        I = np.diag(p["I"])
+        w, v, m = p["w"], p["v"], p["m"]
+        return (
+            f"$N\\dot V = {vec(sc.momentum(sc.spatial_inertia(m, I), p['dV']))}$; "
+            f"$\\omega\\times I_c\\omega = {vec(w)}\\times{vec(I @ w)} = {vec(np.cross(w, I @ w))}$ (gyroscopic), "
+            f"$\\omega\\times m v = {vec(np.cross(w, m * v))}$; so $W = {vec(self.answer(p))}$."
+        )
+
+
+class RigidBodyDynamics(Lesson):
+    id = "rigid-body-dynamics"
+    number = 14
+    title = "Rigid-body dynamics in screw form"
+    summary = "Spatial inertia N, momentum P = N V, and the wrench N V̇ + {V, N V} that moves a rigid body."
+    exercises = (InertiaAboutOrigin(), Momentum(), GyroscopicWrench())
+    duration = 6.0
+    camera = ((2.6, -3.4, 2.6), (0.0, 0.0, HEIGHT - 0.2))
+    text = r"""
+A twist $V = (\omega, v)$ says how a rigid body moves; its **momentum** says how much motion it carries.
+The linear momentum $l = m\,v_c$ ($v_c = v + \omega\times c$ is the velocity of the centre of mass $c$)
+and the angular momentum $J$ about the origin are both linear in $V$, so one $6\times6$ matrix, the
+**spatial inertia** $N$, gives both:
+
+$$P = \begin{bmatrix} J \\ l \end{bmatrix} = N V, \qquad
+N = \begin{bmatrix} I_c + m[c]^{\mathsf T}[c] & m[c] \\ m[c]^{\mathsf T} & m\,I \end{bmatrix}.$$
+
+Here $m$ is the mass, $I_c$ the inertia about the centre of mass (in the frame's axes) and $[c]$ the skew
+matrix of the centre of mass. The upper-left block is the parallel-axis theorem, the inertia about the
+origin. In a frame at the centre of mass ($c = 0$), $N = \mathrm{diag}(I_c, m I)$. $N$ is symmetric
+and positive definite, the kinetic energy is $\tfrac12 V^{\mathsf T} N V = \tfrac12 V\circ P$, and $P$
+changes frame the way a wrench does.
+
+**The equation of motion.** Newton's and Euler's laws become one line: the total wrench on the body is
+the rate of change of its momentum,
+
+$$W = N\dot V + \{V, NV\}, \qquad
+\{(\omega, v), (J, l)\} = (\omega\times J + v\times l,\ \omega\times l) = -\mathrm{ad}_V^{\mathsf T}\, P.$$
+
+It holds in the body frame, where $N$ is constant, and just as well in the fixed frame at any instant:
+there $N$ changes as the body turns, and its rate of change times $V$ is exactly $\{V, NV\}$. The
+**co-adjoint bracket** $\{V, P\}$ is the part of the change of momentum that the motion itself causes.
+It is zero for a translating body ($\omega = 0$), and it is why a spinning body needs a wrench even when
+its speed is constant.
+
+**At the centre of mass** ($V = (\omega, v_c)$, $N = \mathrm{diag}(I_c, m I)$) the bracket splits into two
+familiar terms,
+$\{V, NV\} = (\omega\times I_c\,\omega,\ m\,\omega\times v_c)$: the **gyroscopic couple**
+$\omega\times I_c\omega$, zero only when $\omega$ lies along a principal axis of $I_c$, and the
+**centripetal force** $m\,\omega\times v_c$.
+
+**Example.** A box with sides $0.4\times0.2\times0.2$ m and $m = 3$ kg has
+$I_c = \mathrm{diag}(0.02, 0.05, 0.05)$ kg·m². With its centre at $c = (0, 0.5, 0)$, spinning at
+$\omega = (0, 0, 2)$ rad/s about the $z$-axis ($V = (0, 0, 2, 0, 0, 0)$), it has
+$l = m\,\omega\times c = (-3, 0, 0)$ and $J = I_c\omega + c\times l = (0, 0, 1.6)$. The spin is steady
+($\dot V = 0$), so $W = \{V, P\} = (\omega\times J,\ \omega\times l) = (0, 0, 0, 0, -6, 0)$. That is a
+6 N force through the origin towards the axis: $m\omega^2 r$ with $r = 0.5$ m. Put the centre back on the axis
+and tilt the spin to $\omega = (2, 0, 2)$ instead. Now $I_c\omega = (0.04, 0, 0.1)$ is no longer
+parallel to $\omega$, and the bearings must supply the gyroscopic couple
+$\omega\times I_c\omega = (0, -0.12, 0)$ N·m, which turns with the box.
+
+**In the scene** a grey box turns steadily about a fixed axis (blue line, $\dot V = 0$ in the fixed
+frame), so the wrench drawn is exactly what the bearings must supply, $W = \{V, NV\}$: a force (red)
+through the centre of mass and a couple (purple). The arrows at the centre of mass are $\omega$ (thin
+red), the angular momentum $I_c\omega$ about the centre of mass (orange) and $l$ (green). Press *play*:
+with a tilted axis $I_c\omega$ leans away from $\omega$ and swings round with the box, and so does the
+couple. Set the tilt to 0° or 90° (a principal axis of the box) and the couple disappears; move the axis
+off the centre and the centripetal force appears. The readout also computes the wrench in the body frame
+and carries it back, as a check.
+"""
+
+    def build(self):
+        self.a = self.slider("box side a along x (m)", 0.1, 1.0, 0.05, 0.8)
+        self.b = self.slider("box side b along y (m)", 0.1, 1.0, 0.05, 0.4)
+        self.h = self.slider("box side h along z (m)", 0.1, 1.0, 0.05, 0.2)
+        self.mass = self.slider("mass (kg)", 0.5, 3.0, 0.1, 2.0)
+        self.spin = self.slider("spin rate ω (rad/s)", 0.0, 6.0, 0.1, 4.0)
+        self.tilt = self.slider("axis tilt from the box's z (°)", 0.0, 90.0, 5.0, 30.0)
+        self.offset = self.slider("axis offset from the centre (m)", 0.0, 0.6, 0.05, 0.3)
+        self.show_momentum = self.checkbox("show momentum", True)
+        self.show_wrench = self.checkbox("show wrench", True)
+        self.values = self.readout()
+        rig = self.name("rig")
+        self.scene.add_frame(rig, show_axes=False, position=(0.0, 0.0, HEIGHT))
+        self.fixed = self.scene.add_frame(self.name("rig", "fixed"), axes_length=0.3, axes_radius=0.01)
+        self.body = views.Pose(
+            self.scene, self.name("rig", "body"), 0.3, box=(0.8, 0.4, 0.2), box_color=views.GREY, opacity=0.55
+        )
+        self.axis = ScrewAxisView(self.scene, self.name("rig", "axis"), name="spin axis", length=3.0)
+        self.omega = views.Arrows(self.scene, self.name("rig", "omega"), views.RED, 0.01, 0.03, 0.07)
+        self.ang = views.Arrows(self.scene, self.name("rig", "angular"), views.ORANGE, 0.02, 0.05, 0.1)
+        self.lin = views.Arrows(self.scene, self.name("rig", "linear"), views.GREEN, 0.02, 0.05, 0.1)
+        self.wrench = WrenchView(self.scene, self.name("rig", "wrench"), scale=F_SCALE, line_length=3.0)
+
+    def state(self) -> dict:
+        """The box's pose at the animation angle φ = 2π t and everything screwcore says about it."""
+        dims = (self.a.value, self.b.value, self.h.value)
+        m, w = float(self.mass.value), float(self.spin.value)
+        tilt = math.radians(self.tilt.value)
+        u = np.array([math.sin(tilt), 0.0, math.cos(tilt)])
+        S = sc.twist_from_screw([0.0, self.offset.value, 0.0], u, 0.0)  # unit screw of the fixed spin axis
+        V = w * S
+        T = sc.exp_se3(S * 2.0 * math.pi * self.t)  # the box's pose (it starts centred on the origin)
+        R, c = T[:3, :3], T[:3, 3]
+        Ic = box_inertia(m, dims)
+        N = sc.spatial_inertia(m, R @ Ic @ R.T, c)  # fixed-frame inertia at this instant
+        P = sc.momentum(N, V)
+        W = sc.body_wrench(N, V, np.zeros(6))  # steady spin: V̇ = 0, W = {V, NV}
+        T_cs = np.eye(4)
+        T_cs[:3, 3] = -c  # a frame at the centre of mass, axes parallel to the fixed ones
+        P_c, W_c = sc.transform_wrench(T_cs, P), sc.transform_wrench(T_cs, W)  # about the centre of mass
+        N_b = sc.spatial_inertia(m, Ic)  # body frame: at the centre, box axes
+        V_b = sc.transform_twist(sc.inv_se3(T), V)
+        W_b = sc.body_wrench(N_b, V_b, np.zeros(6))
+        return dict(T=T, c=c, S=S, V=V, N=N, P=P, W=W, P_c=P_c, W_c=W_c, W_b=W_b, W_from_b=sc.transform_wrench(T, W_b))
+
+    def update(self):
+        self.body.box.dimensions = (self.a.value, self.b.value, self.h.value)
+        s = self.state()
+        c = s["c"]
+        self.body.update(s["T"])
+        self.axis.update(sc.screw_axis(s["S"]), anchor=c)
+        w, P_c, W_c = s["V"][:3], s["P_c"], s["W_c"]
+        moving = float(self.spin.value) > 0
+        show_p = bool(self.show_momentum.value) and moving
+        self.omega.update(c, w * 0.15, visible=show_p)
+        self.ang.update(c, P_c[:3] * H_SCALE, visible=show_p and float(np.linalg.norm(P_c[:3])) > 1e-9)
+        self.lin.update(c, P_c[3:] * L_SCALE, visible=show_p and float(np.linalg.norm(P_c[3:])) > 1e-9)
+        W, W_c = (np.where(np.abs(x) > 1e-10, x, 0.0) for x in (s["W"], W_c))  # rounding residue is no wrench
+        has_wrench = bool(np.any(W))
+        self.wrench.visible = bool(self.show_wrench.value) and has_wrench
+        if has_wrench:
+            self.wrench.update(W, c, W_c[3:], W_c[:3])
+        N = s["N"]
+        gap = float(np.abs(s["W_from_b"] - s["W"]).max())
+        self.show(
+            self.values,
+            f"turned $\\varphi = {num(360 * self.t, 1)}°$ about the axis, $V = {vec(s['V'], 3)}$, $\\dot V = 0$  \n"
+            f"$N = {mat(N, 3)}$  \n"
+            f"$P = NV = {vec(s['P'], 3)}$, kinetic energy $\\tfrac12 V\\circ P = {num(0.5 * s['V'] @ s['P'], 3)}$ J  \n"
+            f"$W = \\{{V, NV\\}} = {vec(s['W'], 3)}$  \n"
+            f"at the centre of mass: gyroscopic couple $\\omega\\times I_c\\omega = {vec(W_c[:3], 3)}$ N·m, "
+            f"centripetal force $m\\,\\omega\\times v_c = {vec(W_c[3:], 3)}$ N  \n"
+            f"from the body frame: $W_b = {vec(s['W_b'], 3)}$, carried to the fixed frame it differs by "
+            f"${num(gap, 6)}$",
+        )
