@@ -87,7 +87,7 @@ class TwistPlayground(Page):
             self.update_layers()
 
     def camera(self):
-        return (4.5, -4.5, 3.5), (0.0, 0.0, 0.0)
+        return (3.0, -3.4, 2.2), (0.0, 0.0, 0.0)
 
     # -- computing (raises ValueError on bad input, draws nothing) --------------------------------------
     def twist(self) -> np.ndarray:

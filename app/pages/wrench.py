@@ -31,7 +31,7 @@ class WrenchPlayground(Page):
         *,
         force=(0.0, 0.0, 1.0),
         point=(1.0, 0.0, 0.0),
-        couple=(0.0, 0.0, 0.5),
+        couple=(0.5, 0.0, 0.5),
         show_twist: bool = False,
         omega=(0.0, 0.0, 1.0),
         v=(0.0, 0.0, 0.0),
@@ -60,7 +60,7 @@ class WrenchPlayground(Page):
             self.update()
 
     def camera(self):
-        return (3.5, -4.0, 3.0), (0.5, 0.0, 0.5)
+        return (2.6, -3.0, 1.8), (0.5, 0.0, 0.4)
 
     def compute(self):
         F = sc.wrench_from_force(self.force.value, self.point.value, self.couple.value)
