@@ -10,7 +10,9 @@ quiet for QUIET_S.
 Per update: server time = the server's own `timestampSec` stamp on the last frame the update caused
 (perf_counter, CLOCK_MONOTONIC on Linux, shared by both processes) minus the moment the client sent the
 update; round trip = the moment the client received that frame minus the moment it sent the update; bytes
-= the websocket payload bytes of the frames the update caused.
+= the websocket payload bytes of the frames the update caused; server CPU time = the user + system CPU
+time the server process used over all timed updates, divided by their number (it does not grow when the
+machine is busy, unlike the times, which include waiting for a core).
 """
 
 from __future__ import annotations
@@ -215,7 +217,16 @@ def sweep(lo: float, hi: float, step: float, n: int) -> np.ndarray:
     return 0.5 * (lo + hi) + (tri - half) * step
 
 
-async def drive(port: int, updates: int = UPDATES) -> dict:
+def cpu_seconds(pid: int) -> float:
+    """User + system CPU time of a process so far (Linux /proc), or NaN where that is not readable."""
+    try:
+        fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    except OSError:
+        return float("nan")
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
+async def drive(port: int, updates: int = UPDATES, pid: int | None = None) -> dict:
     import websockets
 
     url = f"ws://127.0.0.1:{port}"
@@ -246,7 +257,10 @@ async def drive(port: int, updates: int = UPDATES) -> dict:
         lo, hi, step = joint["props"]["min"], joint["props"]["max"], joint["props"]["step"] or 0.01
         values = sweep(lo, hi, step, updates + WARMUP)
         server_ms, round_ms, nbytes, frames_per, field_updates = [], [], [], [], 0
+        cpu0 = float("nan")
         for k, v in enumerate(values):
+            if k == WARMUP and pid is not None:
+                cpu0 = cpu_seconds(pid)
             c.tab.updated.clear()
             sent, frames = await c.set_value(joint["uuid"], float(v))
             if not frames:
@@ -258,7 +272,9 @@ async def drive(port: int, updates: int = UPDATES) -> dict:
             nbytes.append(sum(f[1] for f in frames))
             frames_per.append(len(frames))
             field_updates += any(n in c.tab.updated for n in c.tab.arrows)
+        cpu = (cpu_seconds(pid) - cpu0) if pid is not None else float("nan")
         return {
+            "cpu_ms": 1e3 * cpu / max(len(server_ms), 1),
             "joint": joint["label"],
             "arrows": arrows,
             "server_ms": np.array(server_ms),
@@ -273,7 +289,7 @@ def measure(updates: int = UPDATES) -> dict:
     port = free_port()
     proc = start_app(["robot", "ur5"], port)
     try:
-        return asyncio.run(asyncio.wait_for(drive(port, updates), timeout=600))
+        return asyncio.run(asyncio.wait_for(drive(port, updates, proc.pid), timeout=600))
     finally:
         stop_app(proc)
 
@@ -291,6 +307,7 @@ def table():
         ["updates that changed the field", f"{r['field_updates']}/{n}", "all", ok(n - r["field_updates"], 0)],
         ["server time, median (ms)", float(np.median(s)), f"<= {TARGETS['median_ms']}", ok(np.median(s), 5.0)],
         ["server time, p95 (ms)", float(np.percentile(s, 95)), f"<= {TARGETS['p95_ms']}", ok(np.percentile(s, 95), 15)],
+        ["server CPU time per update (ms)", float(r["cpu_ms"]), "", ""],
         ["round trip, median (ms)", float(np.median(rt)), "", ""],
         ["round trip, p95 (ms)", float(np.percentile(rt, 95)), "", ""],
         ["KB sent per update, median", float(np.median(b)), f"<= {TARGETS['kb']}", ok(np.median(b), 40.0)],
