@@ -17,13 +17,13 @@ def _frame(R, p) -> np.ndarray:
 def ur5_chain() -> Chain:
     """The UR5 with Modern Robotics' inertial parameters.
 
-    Source: the UR5 model of the Modern Robotics code library and course (K. M. Lynch and F. C. Park,
-    "Modern Robotics: Mechanics, Planning, and Control", Cambridge University Press, 2017; the
-    UR5 parameters given with the Chapter 8 dynamics exercises and the capstone project), based on
-    Universal Robots' published UR5 kinematics and link masses. Link masses (kg): 3.7, 8.393,
-    2.275, 1.219, 1.219, 0.1879. Mlist (frame {i} relative to {i-1} at home), Glist =
-    diag(Ixx, Iyy, Izz, m, m, m) in each link's centre-of-mass frame, Slist in the space frame.
-    Note: this differs slightly from the rounded Example 4.5 kinematics in assets/robots/ur5.yaml.
+    Source: the UR5 model distributed with K. M. Lynch and F. C. Park, "Modern Robotics: Mechanics,
+    Planning, and Control" (Cambridge University Press, 2017) and its course materials (the UR5
+    simulated in the Chapter 8 dynamics exercises and the capstone project), whose link masses
+    (kg) 3.7, 8.393, 2.275, 1.219, 1.219, 0.1879 are those of Universal Robots' UR5 description.
+    Mlist: frame {i} relative to {i-1} at home; Glist = diag(Ixx, Iyy, Izz, m, m, m) in each link's
+    centre-of-mass frame; Slist in the space frame. Its kinematics differ by up to about a
+    millimetre from the rounded Example 4.5 numbers in assets/robots/ur5.yaml.
     """
     I3 = np.eye(3)
     Mlist = [
