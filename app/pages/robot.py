@@ -21,7 +21,8 @@ DEFAULT_RANGE = {"revolute": math.pi, "prismatic": 1.0}  # slider half-range for
 def slider_limits(robot: sc.Robot, i: int) -> tuple[float, float]:
     lo, hi = (float(x) for x in robot.limits[i])
     r = DEFAULT_RANGE.get(robot.joint_types[i], math.pi)
-    return (lo if math.isfinite(lo) else -r), (hi if math.isfinite(hi) else r)
+    lo, hi = (lo if math.isfinite(lo) else -r), (hi if math.isfinite(hi) else r)
+    return min(lo, hi), max(lo, hi)  # inverted limits (a lint error) still give a usable slider
 
 
 class RobotState:

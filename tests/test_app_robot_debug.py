@@ -1,0 +1,333 @@
+"""The robot debug view, headless: a real ViserServer on port 0, a raw-websocket tab (app/testing.py),
+controls driven by assigning .value or by messages a browser would send, assertions on the scene nodes
+and the panels. Joint axes are derived independently: from yourdfpy for a URDF, from the DH product
+written out here for the Panda, from Modern Robotics' UR5 numbers (tests/conftest.py)."""
+
+from __future__ import annotations
+
+import math
+import re
+import uuid
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+import screwcore as sc
+from app.pages.robot_debug import DEPENDENT, LINT_ERROR
+from app.primitives import style
+from app.server import App
+from app.testing import open_tab, wait_for
+from tests.conftest import UR5_M, UR5_S
+
+ROOT = Path(__file__).resolve().parents[1]
+ARM3 = ROOT / "tests" / "data" / "robots" / "arm_pkg" / "urdf" / "arm3.urdf"
+PANDA = ROOT / "assets" / "robots" / "panda.yaml"
+TOL = 1e-5  # scene arrays are float32
+
+
+@pytest.fixture
+def app():
+    a = App(port=0, start="home")
+    yield a
+    a.stop()
+
+
+@pytest.fixture
+def browser_tab(app):
+    browser, client = open_tab(app.server)
+    wait_for(lambda: app.page(client))
+    yield browser, client
+    browser.close()
+
+
+@pytest.fixture
+def tab(browser_tab):
+    return browser_tab[1]
+
+
+@pytest.fixture
+def notes(tab, monkeypatch):
+    got = []
+    monkeypatch.setattr(tab, "add_notification", lambda **kw: got.append(kw))
+    return got
+
+
+def node(client, page, *parts):
+    h = client.scene.get_handle_by_name(page.name(*parts))
+    assert h is not None, f"no node {page.name(*parts)}"
+    return h
+
+
+def set_theta(page, theta):
+    for s, t in zip(page.joint_sliders, theta):
+        s.value = float(t)
+    return np.array([s.value for s in page.joint_sliders])
+
+
+def line_distance(a, b, p) -> float:
+    d = (b - a) / np.linalg.norm(b - a)
+    r = p - a
+    return float(np.linalg.norm(r - np.dot(r, d) * d))
+
+
+def label_vector(label: str, key: str) -> np.ndarray:
+    m = re.search(re.escape(key) + r" = \(([^)]*)\)", label)
+    assert m, f"no {key} in {label!r}"
+    return np.array([float(x.replace("−", "-")) for x in m.group(1).split(", ")])
+
+
+def check_axes(client, page, points, directions, names) -> None:
+    """Each drawn joint line passes through points[i] along ±directions[i]; its label names the joint, and
+    its ω and q: ω along the line, q on it."""
+    lines = np.asarray(node(client, page, "chain", "screws", "lines").points, dtype=float)
+    for i, (a, b) in enumerate(lines):
+        d = (b - a) / np.linalg.norm(b - a)
+        assert line_distance(a, b, points[i]) < 1e-5
+        assert abs(abs(d @ directions[i]) - 1) < 1e-6
+        label = node(client, page, "chain", "screws", f"label{i}").text
+        assert label.startswith(names[i]) and "h = 0" in label
+        omega, q = label_vector(label, "ω"), label_vector(label, "q")
+        assert np.allclose(omega, directions[i], atol=1e-3)
+        assert line_distance(a, b, q) < 1e-3
+
+
+def rot(axis: str, t: float) -> np.ndarray:
+    c, s = math.cos(t), math.sin(t)
+    T = np.eye(4)
+    i, j = {"x": (1, 2), "z": (0, 1)}[axis]
+    T[i, i], T[i, j], T[j, i], T[j, j] = c, -s, s, c
+    return T
+
+
+def shift(axis: str, x: float) -> np.ndarray:
+    T = np.eye(4)
+    T["xyz".index(axis), 3] = x
+    return T
+
+
+def upload(browser, handle, name: str, content: bytes) -> None:
+    """Send a file to an upload button, as the browser does (start message, then its one part)."""
+    tid, src = uuid.uuid4().hex, handle._impl.uuid
+    start = {"source_component_uuid": src, "transfer_uuid": tid, "filename": name, "mime_type": "text/plain"}
+    browser.send({"type": "FileTransferStartUpload", **start, "part_count": 1, "size_bytes": len(content)})
+    part = {"source_component_uuid": src, "transfer_uuid": tid, "part_index": 0, "content": content}
+    browser.send({"type": "FileTransferPart", **part})
+
+
+# -- drawn axes against independent kinematics ----------------------------------------------------------------
+def test_urdf_joint_axes_and_meshes_follow_yourdfpy(app, tab):
+    import yourdfpy
+
+    robot = sc.load_robot(str(ARM3))
+    p = app.open(tab, "robot", robot=robot)
+    theta = set_theta(p, [0.4, -0.9, 1.3])
+    model = yourdfpy.URDF.load(str(ARM3), load_meshes=False)
+    model.update_cfg(dict(zip(robot.joint_names, theta)))
+    points, directions = [], []
+    for name in robot.joint_names:
+        joint = model.joint_map[name]
+        T = model.get_transform(joint.child, "world")  # the joint frame: origin on the axis, axis in it
+        points.append(T[:3, 3])
+        directions.append(T[:3, :3] @ np.asarray(joint.axis, dtype=float) / np.linalg.norm(joint.axis))
+    check_axes(tab, p, points, directions, robot.joint_names)
+    # a mesh drawn at its link's pose: link node pose ∘ mesh offset = yourdfpy link pose ∘ visual origin
+    for key, (link, visual) in {0: ("link1", 0), 1: ("link2", 0)}.items():
+        frame = node(tab, p, "meshes", f"link{key}")
+        mesh = node(tab, p, "meshes", f"link{key}", "mesh0")
+        F = np.eye(4)
+        F[:3, :3], F[:3, 3] = quat_matrix(frame.wxyz), frame.position
+        L = np.eye(4)
+        L[:3, :3], L[:3, 3] = quat_matrix(mesh.wxyz), mesh.position
+        expected = model.get_transform(link, "world") @ model.link_map[link].visuals[visual].origin
+        assert np.allclose(F @ L, expected, atol=1e-5)
+    assert node(tab, p, "meshes", "base", "mesh0").visible and not node(tab, p, "chain", "links").visible
+
+
+def quat_matrix(q) -> np.ndarray:
+    w, x, y, z = np.asarray(q, dtype=float)
+    return np.array(
+        [
+            [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+            [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+            [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
+        ]
+    )
+
+
+def test_dh_panda_joint_axes_are_the_z_axes_of_the_dh_frames(app, tab):
+    p = app.open(tab, "robot", robot="panda")
+    theta = set_theta(p, [0.3, -0.5, 0.4, -1.2, 0.7, 1.5, -0.6])
+    rows = yaml.safe_load(PANDA.read_text())["dh"]["joints"]
+    T, points, directions = np.eye(4), [], []
+    for row, t in zip(rows, theta):  # modified DH: Rot_x(α_{i−1}) Trans_x(a_{i−1}) Rot_z(θ_i) Trans_z(d_i)
+        T = T @ rot("x", row["alpha"]) @ shift("x", row["a"]) @ rot("z", t) @ shift("z", row["d"])
+        points.append(T[:3, 3])
+        directions.append(T[:3, 2])
+    check_axes(tab, p, points, directions, [r["name"] for r in rows])
+    assert "**match**" in p.reference_readout.content and "DH" in p.reference_readout.content
+
+
+def test_body_labels_give_omega_in_the_end_effector_frame(app, tab):
+    p = app.open(tab, "robot", robot="ur5")
+    theta = set_theta(p, [0.3, -0.7, 1.1, 0.2, -0.4, 0.9])
+    p.screw_frame.value = "body"
+    T = sc.fk_space(UR5_M, UR5_S, theta)
+    J = sc.jacobian_space(UR5_S, theta)
+    for i in range(6):
+        label = node(tab, p, "chain", "ee", "body_screws", f"label{i}").text
+        assert "(body)" in label
+        assert np.allclose(label_vector(label, "ω"), T[:3, :3].T @ J[:3, i], atol=1e-3)
+    assert "J_b" in p.jacobian_readout.content
+
+
+# -- POE against the file's own forward kinematics ------------------------------------------------------------
+def readout_errors(page) -> tuple[float, float]:
+    m = re.search(r"\|Δp\| = (\S+) m .* = (\S+) rad", page.reference_readout.content)
+    assert m, page.reference_readout.content
+    return float(m.group(1)), float(m.group(2))
+
+
+def test_reference_error_zero_for_a_urdf_and_large_for_an_edited_screw(app, browser_tab):
+    browser, tab = browser_tab
+    p = app.open(tab, "robot", robot=sc.load_robot(str(ARM3), meshes=False))
+    set_theta(p, [0.4, -0.9, 1.3])
+    dp, dr = readout_errors(p)
+    assert dp < 1e-9 and dr < 1e-9 and "**match**" in p.reference_readout.content
+    ref = node(tab, p, "reference", "frame")
+    assert np.allclose(ref.position, node(tab, p, "chain", "ee").position, atol=TOL)
+    # move the elbow's axis 5 cm: the POE end-effector leaves the yourdfpy one
+    p.edit_joint.value = p.edit_joint.options[1]
+    v = np.array(p.edit_v.value) + np.cross(np.array(p.edit_omega.value), [0.05, 0, 0])
+    p.edit_v.value = tuple(v)
+    browser.set_gui(p.edit_apply, True)
+    q = wait_for(lambda: app.page(tab) if app.page(tab) is not p else None)
+    assert q.robot.name.endswith("(edited)") and np.allclose(q.theta, [0.4, -0.9, 1.3])
+    dp, dr = readout_errors(q)
+    assert dp > 1e-3 and "MISMATCH" in q.reference_readout.content
+    gap = np.asarray(node(tab, q, "reference", "gap").points, dtype=float)[0]
+    assert np.linalg.norm(gap[1] - gap[0]) > 1e-3
+
+
+def test_screw_list_has_no_reference_until_a_screw_is_edited(app, browser_tab):
+    browser, tab = browser_tab
+    p = app.open(tab, "robot", robot="ur5")
+    assert "no forward kinematics of its own" in p.reference_readout.content
+    assert tab.scene.get_handle_by_name(p.name("reference")) is None
+    theta = set_theta(p, [0.3, -0.7, 1.1, 0.2, -0.4, 0.9])
+    p.edit_joint.value = p.edit_joint.options[4]  # wrist_2: ω = (0, 0, −1), v = (−W1, L1 + L2, 0)
+    p.edit_omega.value = (0.0, 0.0, -1.0)
+    p.edit_v.value = (-0.109, 0.917, 0.0)  # the axis 10 cm away along x
+    browser.set_gui(p.edit_apply, True)
+    q = wait_for(lambda: app.page(tab) if app.page(tab) is not p else None)
+    S = UR5_S.copy()
+    S[4, 3:] = [-0.109, 0.917, 0.0]
+    expected = np.linalg.norm(sc.fk_space(UR5_M, S, theta)[:3, 3] - sc.fk_space(UR5_M, UR5_S, theta)[:3, 3])
+    dp, _ = readout_errors(q)
+    assert expected > 1e-2 and dp == pytest.approx(expected, rel=0.02)
+    assert "MISMATCH" in q.reference_readout.content
+    browser.set_gui(q.edit_revert, True)
+    r = wait_for(lambda: app.page(tab) if app.page(tab) is not q else None)
+    assert np.allclose(r.robot.screws, UR5_S, atol=1e-12) and "no forward kinematics" in r.reference_readout.content
+
+
+# -- singularities and lint ---------------------------------------------------------------------------------
+def test_singular_ur5_wrist_highlights_the_dependent_joints(app, tab):
+    p = app.open(tab, "robot", robot="ur5")
+    theta = set_theta(p, [0.3, -0.7, 1.1, 0.2, 0.0, 0.9])
+    # θ5 = 0: the axes of joints 2, 3, 4 and 6 are parallel (they all turn about the rotated y axis)
+    J = sc.jacobian_space(UR5_S, theta)
+    assert all(np.linalg.norm(np.cross(J[:3, 1], J[:3, k])) < 1e-12 for k in (2, 3, 5))
+    colors = np.asarray(node(tab, p, "chain", "screws", "lines").colors)[:, 0]
+    dependent = [i for i in range(6) if tuple(colors[i]) == DEPENDENT]
+    assert dependent == [1, 2, 3, 5]
+    assert tuple(colors[0]) == style.ROTATION and tuple(colors[4]) == style.ROTATION
+    text = p.singular_readout.content
+    assert "singular" in text and "parallel" in text and "2, 3, 4 and 6" in text
+    assert "dependent" in node(tab, p, "chain", "screws", "label5").text
+    assert float(re.search(r"σ_min\(J\)\*\* = (\S+)", text).group(1).replace("−", "-")) < 1e-9
+    p.joint_sliders[4].value = 0.6
+    colors = np.asarray(node(tab, p, "chain", "screws", "lines").colors)[:, 0]
+    assert not any(tuple(c) == DEPENDENT for c in colors)
+    assert "independent" in p.singular_readout.content
+
+
+BAD = """\
+name: bad arm
+home: [[1, 0, 0, 1], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]
+joints:
+  - {name: base, type: revolute, screw: [0, 0, 1, 0, 0, 0], limits: [-3, 3]}
+  - {name: crooked, type: revolute, screw: [0, 0, 2, 0, 0.5, 0.3], limits: [-3, 3]}
+  - {name: backwards, type: revolute, screw: [0, 1, 0, 0, 0, 0.5], limits: [2, -2]}
+"""
+
+
+def test_lint_findings_listed_and_offending_joints_red(app, tab, tmp_path):
+    f = tmp_path / "bad.yaml"
+    f.write_text(BAD)
+    p = app.open(tab, "robot", robot=sc.load_robot(str(f)))
+    text = p.lint_readout.content
+    assert "joint `crooked`" in text and "|ω| = 2" in text and "pitch" in text
+    assert "joint `backwards`" in text and "inverted" in text
+    assert "joint `base`" not in text
+    colors = np.asarray(node(tab, p, "chain", "screws", "lines").colors)[:, 0]
+    assert tuple(colors[1]) == LINT_ERROR and tuple(colors[2]) == LINT_ERROR and tuple(colors[0]) != LINT_ERROR
+    assert "lint error" in node(tab, p, "chain", "screws", "label1").text
+
+
+# -- loading robots in the app ------------------------------------------------------------------------------
+def test_malformed_upload_notifies_naming_the_file_and_the_server_keeps_serving(app, browser_tab, notes):
+    browser, tab = browser_tab
+    p = app.open(tab, "robot", robot="planar_3r")
+    upload(browser, p.upload, "broken.yaml", b"name: x\njoints: [{name: a, type: revolute, screw: [0, 0, 1\n")
+    wait_for(lambda: notes)
+    assert notes[0]["color"] == "red" and "broken.yaml" in notes[0]["title"] + notes[0]["body"]
+    assert "line" in notes[0]["body"]  # where in the file
+    upload(browser, p.upload, "arm.urdf", b"<robot name='r'><link name='a'/><joint name='j' type='screwy'>")
+    wait_for(lambda: len(notes) >= 2)
+    assert "arm.urdf" in notes[1]["body"] and "screwy" not in notes[1]["title"]
+    assert app.page(tab) is p and not p.closed
+    p.joint_sliders[0].value = 0.5  # the page still works
+    assert "σ_min" in p.singular_readout.content
+    other, client = open_tab(app.server)  # and the server still serves new tabs
+    try:
+        assert wait_for(lambda: app.page(client)) is not None
+    finally:
+        other.close()
+
+
+def test_good_upload_switches_the_robot(app, browser_tab, notes):
+    browser, tab = browser_tab
+    p = app.open(tab, "robot", robot="ur5")
+    two_r = (
+        "name: uploaded 2R\nhome: [[1,0,0,2],[0,1,0,0],[0,0,1,0],[0,0,0,1]]\njoints:\n"
+        "  - {name: j1, type: revolute, screw: [0,0,1,0,0,0], limits: [-3, 3]}\n"
+        "  - {name: j2, type: revolute, screw: [0,0,1,0,-1,0], limits: [-3, 3]}\n"
+    )
+    upload(browser, p.upload, "two_r.yaml", two_r.encode())
+    q = wait_for(lambda: app.page(tab) if app.page(tab) is not p else None)
+    assert q.robot.name == "uploaded 2R" and q.robot.dof == 2 and q.robot_menu.value == "uploaded 2R"
+    assert [s.label for s in q.joint_sliders] == ["j1", "j2"] and not notes
+    # a URDF comes without its meshes: simple shapes, and a warning that says so
+    upload(browser, q.upload, "arm3.urdf", ARM3.read_bytes())
+    r = wait_for(lambda: app.page(tab) if app.page(tab) is not q else None)
+    assert r.robot.dof == 3 and r.meshes is not None
+    wait_for(lambda: notes)
+    assert notes[0]["color"] == "yellow" and "without its 3 mesh files" in notes[0]["body"]
+    assert "**match**" in r.reference_readout.content
+
+
+def test_robot_menu_lists_shipped_and_example_robots(app, tab, notes):
+    p = app.open(tab, "robot", robot="ur5")
+    options = p.robot_menu.options
+    assert {"ur5", "panda", "planar_3r", "scara_cobra600"} <= set(options)
+    try:
+        names = sc.robots.example_robots()
+    except sc.RobotFileError:
+        names = {}
+    assert all(f"example:{k}" in options for k in names)
+    p.robot_menu.value = "scara_cobra600"
+    q = app.page(tab)
+    assert q is not p and q.robot.joint_types.count("prismatic") == 1 and q.robot_menu.value == "scara_cobra600"
+    assert not notes
