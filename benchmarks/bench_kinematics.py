@@ -2,13 +2,16 @@
 
 For each N, the batched call gets all N configurations at once; the loop calls the function once per
 configuration (timed over the first min(N, 1000) of them, since its cost per configuration does not
-depend on N). Each figure is CPU time of this process (time.process_time, which counts every thread),
-the best of several rounds: other jobs sharing the machine then slow the wall clock but not the figures.
+depend on N). Each figure is the CPU time of this process (time.process_time, which counts every
+thread) of the best of many calls, so that other jobs on the machine inflate it as little as possible;
+"fk_space + jacobian_space" is the sum of the two calls' figures.
 """
 
 from __future__ import annotations
 
+import os
 import time
+from functools import partial
 
 import numpy as np
 
@@ -45,43 +48,43 @@ def best_seconds(fn, budget: float = 0.3, round_time: float = 0.0) -> float:
 
 
 def _cases(robot, rng, N):
+    """(operation, the calls it sums, their input) for N configurations."""
     M, S = robot.home, robot.screws
     theta = rng.uniform(-np.pi, np.pi, (N, S.shape[0]))
     V = rng.normal(size=(N, 6))
     V[:, :3] *= rng.uniform(0, np.pi, (N, 1)) / np.linalg.norm(V[:, :3], axis=1, keepdims=True)
     T = sc.exp_se3(V)
-
-    def fk_plus_jac(th):
-        return sc.fk_space(M, S, th), sc.jacobian_space(S, th)
-
     return [
-        ("fk_space + jacobian_space", fk_plus_jac, theta),
-        ("fk_jacobian_space", lambda th: sc.fk_jacobian_space(M, S, th), theta),
-        ("exp_se3", sc.exp_se3, V),
-        ("log_se3", sc.log_se3, T),
+        ("fk_space + jacobian_space", [lambda th: sc.fk_space(M, S, th), lambda th: sc.jacobian_space(S, th)], theta),
+        ("fk_jacobian_space", [lambda th: sc.fk_jacobian_space(M, S, th)], theta),
+        ("exp_se3", [sc.exp_se3], V),
+        ("log_se3", [sc.log_se3], T),
     ]
+
+
+def _loop(fn, few):
+    def run():
+        for x in few:
+            fn(x)
+
+    return run
 
 
 def table():
     robot = sc.load_robot("ur5")
     rng = np.random.default_rng(0)
-    rows = []
     by_op: dict[str, list] = {}
     for N in SIZES:
-        for op, fn, data in _cases(robot, rng, N):
-            batched = best_seconds(lambda fn=fn, data=data: fn(data)) / N * 1e6
+        for op, fns, data in _cases(robot, rng, N):
             few = data[: min(N, LOOP_MAX)]
-
-            def loop(fn=fn, few=few):
-                for x in few:
-                    fn(x)
-
-            looped = best_seconds(loop, budget=0.5) / len(few) * 1e6
+            batched = sum(best_seconds(partial(fn, data)) for fn in fns) / N * 1e6
+            looped = sum(best_seconds(_loop(fn, few), budget=0.5) for fn in fns) / len(few) * 1e6
             target = TARGETS.get((op, N))
             verdict = "" if target is None else f"≤ {target:g}: {'met' if batched <= target else 'NOT met'}"
             by_op.setdefault(op, []).append([op, N, batched, looped, looped / batched, verdict])
-    for op_rows in by_op.values():
-        rows.extend(op_rows)
-    title = "screwcore kinematics, UR5 (Modern Robotics Example 4.5): µs per configuration"
+    title = (
+        "screwcore kinematics, UR5 (Modern Robotics Example 4.5): µs per configuration "
+        f"(CPU time; load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores at the end)"
+    )
     header = ["operation", "N", "batched µs", "loop µs", "speed-up", "target (batched µs)"]
-    return title, header, rows
+    return title, header, [row for rows in by_op.values() for row in rows]

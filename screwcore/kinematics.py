@@ -76,20 +76,20 @@ def _screws(S, name: str) -> _Screws:
     return table
 
 
-def _exps(table: _Screws, theta: np.ndarray) -> np.ndarray:
-    """exp([S_i]θ_i) of every joint, joint-major: (n, B, 4, 4) for theta (B, n)."""
+def _exps(table: _Screws, theta: np.ndarray, m: int) -> np.ndarray:
+    """exp([S_i]θ_i) of the first m joints, joint-major: (m, B, 4, 4) for theta (B, n)."""
     if theta.shape[0] == 1 and table.X_diag is not None:  # one configuration: scalars, then a single product
         c = []
-        for ti in (theta[0] * table.scale).tolist():
+        for ti in (theta[0, :m] * table.scale[:m]).tolist():
             si = math.sin(ti)
             c += (1.0, si, 1.0 - math.cos(ti), ti - si)
-        return (np.array(c) @ table.X_diag).reshape(-1, 1, 4, 4)
-    t = np.ascontiguousarray(theta.T) * table.scale[:, None]
+        return (np.array(c) @ table.X_diag[: 4 * m, : 16 * m]).reshape(m, 1, 4, 4)
+    t = np.ascontiguousarray(theta[:, :m].T) * table.scale[:m, None]
     s, vers = _sin_versin(t)
-    c = np.empty((t.shape[0], 4, t.shape[1]))
+    c = np.empty((m, 4, t.shape[1]))
     c[:, 0], c[:, 1], c[:, 2] = 1.0, s, vers
     np.subtract(t, s, out=c[:, 3])
-    return (np.swapaxes(c, 1, 2) @ table.X).reshape(t.shape + (4, 4))
+    return (np.swapaxes(c, 1, 2) @ table.X[:m]).reshape(t.shape + (4, 4))
 
 
 def _product(E: np.ndarray) -> np.ndarray:
@@ -121,23 +121,21 @@ def _prefixes(E: np.ndarray, upto: int) -> np.ndarray:
     return P
 
 
-def _columns(table: _Screws, P: np.ndarray) -> np.ndarray:
-    """Column i = Ad_{P_i} S_i = (Rω_i, Rv_i + p × Rω_i) with (R, p) of P_i: (B, 6, n)."""
+def _columns(table: _Screws, P: np.ndarray, J: np.ndarray) -> None:
+    """J (B, 6, n) ← columns Ad_{P_i} S_i = (Rω_i, Rv_i + p × Rω_i), (R, p) of P_i."""
     n, B = P.shape[:2]
     Y = (P.reshape(n, 4 * B, 4) @ table.WV).reshape(n, B, 4, 2)  # Rω_i and Rv_i
-    J = np.empty((B, 6, n))
     Jt = J.transpose(1, 2, 0)  # (6, n, B)
     Jt[:3] = Y[:, :, :3, 0].transpose(2, 0, 1)
     if B == 1:  # few calls: p × Rω = (p ⊗ Rω) contracted with the Levi-Civita symbol
         p_x_Rw = (P[:, 0, :3, 3, None] * Y[:, 0, None, :3, 0]).reshape(n, 9) @ _EPS
         np.add(Y[:, 0, :3, 1].T, p_x_Rw.T, out=Jt[3:, :, 0])
-        return J
+        return
     w0, w1, w2 = Y[:, :, 0, 0], Y[:, :, 1, 0], Y[:, :, 2, 0]
     p0, p1, p2 = P[:, :, 0, 3], P[:, :, 1, 3], P[:, :, 2, 3]
     np.add(Y[:, :, 0, 1], p1 * w2 - p2 * w1, out=Jt[3])
     np.add(Y[:, :, 1, 1], p2 * w0 - p0 * w2, out=Jt[4])
     np.add(Y[:, :, 2, 1], p0 * w1 - p1 * w0, out=Jt[5])
-    return J
 
 
 def _identity(batch: tuple) -> np.ndarray:
@@ -173,7 +171,7 @@ def _poses(table: _Screws, theta: np.ndarray, M: np.ndarray | None, body: bool) 
     flat, blocks = _blocks(theta, n)
     T = np.empty((flat.shape[0], 4, 4))
     for b in blocks:
-        P = _product(_exps(table, flat[b])) if n else _identity(flat[b].shape[:1])
+        P = _product(_exps(table, flat[b], n)) if n else _identity(flat[b].shape[:1])
         if M is not None:
             P = (P.reshape(-1, 4) @ M).reshape(-1, 4, 4) if not body else M @ P
         T[b] = P
@@ -207,8 +205,8 @@ def _jacobian(table: _Screws, theta: np.ndarray, T: np.ndarray | None = None, M=
     flat, blocks = _blocks(theta, n)
     J = np.empty((flat.shape[0], 6, n))
     for b in blocks:
-        P = _prefixes(_exps(table, flat[b]), n + (T is not None))
-        J[b] = _columns(table, P[:n])
+        P = _prefixes(_exps(table, flat[b], n - 1 + (T is not None)), n + (T is not None))
+        _columns(table, P[:n], J[b])
         if T is not None:
             T[b] = P[n] if M is None else (P[n].reshape(-1, 4) @ M).reshape(-1, 4, 4)
     return J
