@@ -158,7 +158,7 @@ class RigidBodyDynamics(Lesson):
     summary = "Spatial inertia N, momentum P = N V, and the wrench N V̇ + {V, N V} that moves a rigid body."
     exercises = (InertiaAboutOrigin(), Momentum(), GyroscopicWrench())
     duration = 6.0
-    camera = ((2.6, -3.4, 2.6), (0.0, 0.0, HEIGHT - 0.2))
+    camera = ((1.7, -2.3, 2.1), (0.0, 0.0, HEIGHT - 0.1))
     text = r"""
 A twist $V = (\omega, v)$ says how a rigid body moves; its **momentum** says how much motion it carries.
 The linear momentum $l = m\,v_c$ ($v_c = v + \omega\times c$ is the velocity of the centre of mass $c$)
@@ -262,9 +262,9 @@ and carries it back, as a check.
         s = self.state()
         c = s["c"]
         self.body.update(s["T"])
-        self.axis.update(sc.screw_axis(s["S"]), anchor=c)
         w, P_c, W_c = s["V"][:3], s["P_c"], s["W_c"]
         moving = float(self.spin.value) > 0
+        self.axis.update(sc.screw_axis(s["V"] if moving else s["S"]), anchor=c)  # at rest: the unit screw
         show_p = bool(self.show_momentum.value) and moving
         self.omega.update(c, w * 0.15, visible=show_p)
         self.ang.update(c, P_c[:3] * H_SCALE, visible=show_p and float(np.linalg.norm(P_c[:3])) > 1e-9)

@@ -65,7 +65,7 @@ class GravityTorque(Exercise):
         return (
             r"Joint $j$ carries the weight of every rod beyond it: $\tau_j = \sum_{k\ge j} m g\,(x_{c_k} - x_j)$, "
             r"with $x_j$ the joint's and $x_{c_k}$ rod $k$'s centre's horizontal position (the rod's middle). "
-            r"It is $S_j^{\mathsf T}$ times minus the weights' wrench."
+            r"In screw form: $\tau_j = -S_j^{\mathsf T}$ times the sum of the weights' wrenches beyond joint $j$."
         )
 
     def solution(self, p):
@@ -142,7 +142,7 @@ class ChainDynamics(Lesson):
     summary = "τ_j = S_jᵀ Σ_{i≥j} (N_i ṡ_i + {s_i, N_i s_i}): a 3R arm falling under gravity, with its energy."
     exercises = (GravityTorque(), MassMatrixEntry(), KineticEnergy())
     duration = T_END
-    camera = ((1.0, -9.0, 3.0), (0.0, 0.0, PIVOT - 0.8))
+    camera = ((0.8, -6.5, 2.6), (0.0, 0.0, PIVOT - 1.0))
     text = r"""
 Each link of a serial chain is a rigid body, so lesson 14 applies to it. Link $i$ moves with the
 fixed-frame twist $s_i = \sum_{k\le i} S_k(\theta)\,\dot\theta_k$, where $S_k(\theta)$ is joint $k$'s screw at
@@ -176,16 +176,17 @@ the same equations recursively in the link frames, and `link_wrenches` gives the
 
 **Example.** The arm in the scene has three uniform rods ($L = 1$ m, $m = 1$ kg, $I_c = mL^2/12$ about the middle).
 Stretched horizontally ($\theta = 0$), joint 3 holds one rod by its end: $g_3 = mg\,L/2 = 4.905$ N·m.
-Joint 2 holds rods 2 and 3, whose centres are $0.5$ and $1.5$ m out: $g_2 = 2mg = 19.62$ N·m. Joint 1 has
+Joint 2 holds rods 2 and 3, whose centres are $0.5$ and $1.5$ m out: $g_2 = mg(0.5 + 1.5) = 19.62$ N·m. Joint 1 has
 $g_1 = mg(0.5 + 1.5 + 2.5) = 44.145$ N·m. The mass matrix follows from
 $M_{ij} = \sum_{k\ge\max(i,j)} (m\,r_{ik}\cdot r_{jk} + mL^2/12)$, with $r_{ik}$ from joint $i$ to the centre of
-rod $k$. For example $M_{33} = m/4 + m/12 = 1/3$ and $M_{11} = 0.25 + 2.25 + 6.25 + 3/12 = 9$ kg·m².
+rod $k$. For example $M_{33} = mL^2/4 + mL^2/12 = 1/3$ and $M_{11} = 0.25 + 2.25 + 6.25 + 3/12 = 9$ kg·m².
 
 **In the scene** the arm is let go at rest, with no motor torque ($\tau = -b\dot\theta$, a damper only),
 and falls. Press *play*: each step integrates $M\ddot\theta = \tau - c - g$ (Runge–Kutta) as the motion plays,
 and the plot adds kinetic, potential and total energy. Without damping the total stays constant up to
 the integration error: pick a coarser time step and watch it drift. Raise the damping and the total
-falls. The red force and purple couple are the wrench $F_j$ that the chosen joint passes outwards.
+falls. Changing the start pose, the damping or the step restarts the fall. The red force and purple
+couple are the wrench $F_j$ that the chosen joint passes outwards.
 In free fall its couple about the joint is $\tau_j = 0$, so the force's line passes through the joint:
 what is left is a pure reaction, reciprocal to $S_j$. With damping a couple $\tau_j = -b\dot\theta_j$ appears.
 """
@@ -252,6 +253,10 @@ what is left is a pure reaction, reciprocal to $S_j$. With damping a couple $\ta
             self.energy = np.concatenate([self.energy, e])
 
     def update(self):
+        if self.settings() != self._settings and self.t > 0:
+            self._settings = None
+            self.time_slider.value = 0.0  # a new start, damping or step restarts the fall (its callback redraws)
+            return
         self.advance(0)
         k = round(self.t * T_END / self.dt)
         self.advance(k)
