@@ -133,6 +133,24 @@ def cross(a, b):
     return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
 
 
+def cross_add(c, a, b):
+    """c + a × b, summed in one pass (no negations for a known-zero first product)."""
+    return [
+        c[0] + a[1] * b[2] - a[2] * b[1],
+        c[1] + a[2] * b[0] - a[0] * b[2],
+        c[2] + a[0] * b[1] - a[1] * b[0],
+    ]
+
+
+def cross_sub(c, a, b):
+    """c - a × b."""
+    return [
+        c[0] - a[1] * b[2] + a[2] * b[1],
+        c[1] - a[2] * b[0] + a[0] * b[2],
+        c[2] - a[0] * b[1] + a[1] * b[0],
+    ]
+
+
 def vadd(a, b):
     return [x + y for x, y in zip(a, b)]
 
@@ -151,24 +169,25 @@ def adjoint(T, V):
     """Ad_T V = (R ω, p × R ω + R v) for T = (R, p)."""
     R, p = T
     w = rot(R, V[:3])
-    return w + vadd(cross(p, w), rot(R, V[3:]))
+    return w + cross_add(rot(R, V[3:]), p, w)
 
 
 def adjoint_t(T, F):
     """Ad_Tᵀ F = (Rᵀ(m - p × f), Rᵀ f) for T = (R, p), F = (m, f)."""
     R, p = T
-    m = [x - y for x, y in zip(F[:3], cross(p, F[3:]))]
-    return rot_t(R, m) + rot_t(R, F[3:])
+    return rot_t(R, cross_sub(F[:3], p, F[3:])) + rot_t(R, F[3:])
 
 
-def lie_bracket(X, Y):
-    """[X, Y] = ad_X Y = (ω_X × ω_Y, v_X × ω_Y + ω_X × v_Y)."""
-    return cross(X[:3], Y[:3]) + vadd(cross(X[3:], Y[:3]), cross(X[:3], Y[3:]))
+def add_lie_bracket(Z, X, Y):
+    """Z + [X, Y], with [X, Y] = ad_X Y = (ω_X × ω_Y, v_X × ω_Y + ω_X × v_Y)."""
+    return cross_add(Z[:3], X[:3], Y[:3]) + cross_add(cross_add(Z[3:], X[3:], Y[:3]), X[:3], Y[3:])
 
 
-def coadjoint_bracket(V, P):
-    """{V, P} = (ω × J + v × l, ω × l) = -ad_Vᵀ P."""
-    return vadd(cross(V[:3], P[:3]), cross(V[3:], P[3:])) + cross(V[:3], P[3:])
+def add_coadjoint_bracket(Z, V, P, com_frame: bool):
+    """Z + {V, P}, with {V, P} = (ω × J + v × l, ω × l) = -ad_Vᵀ P; in a centre-of-mass frame
+    l = m v, so v × l = 0 and is left out."""
+    w = cross_add(Z[:3], V[:3], P[:3])
+    return (w if com_frame else cross_add(w, V[3:], P[3:])) + cross_add(Z[3:], V[:3], P[3:])
 
 
 def matvec(G, x):
@@ -234,12 +253,7 @@ def functions(scalar: bool):
 def link_wrench(k: Model, i: int, V, dV):
     """G_i V̇_i + {V_i, G_i V_i}: the wrench that moves link i (Newton–Euler in its frame)."""
     G = k.G[i]
-    P = matvec(G, V)
-    if k.com_frame[i]:  # {V, P} with l = m v, so that v × l = 0
-        bracket = cross(V[:3], P[:3]) + cross(V[:3], P[3:])
-    else:
-        bracket = coadjoint_bracket(V, P)
-    return vadd(matvec(G, dV), bracket)
+    return add_coadjoint_bracket(matvec(G, dV), V, matvec(G, V), k.com_frame[i])
 
 
 def rnea(k: Model, bases, dtheta, ddtheta, gravity, f_tip):
@@ -260,7 +274,7 @@ def rnea(k: Model, bases, dtheta, ddtheta, gravity, f_tip):
         X = adjoint(T, V)
         V = vadd(X, a)
         # [V_i, A_i θ̇_i] = [Ad V_{i-1}, A_i θ̇_i]
-        dV = vadd(vadd(adjoint(T, dV), lie_bracket(X, a)), scale(ddtheta[i], k.A[i]))
+        dV = vadd(add_lie_bracket(adjoint(T, dV), X, a), scale(ddtheta[i], k.A[i]))
         W.append(link_wrench(k, i, V, dV))
     tau = [ZERO] * n
     F = f_tip
