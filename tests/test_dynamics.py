@@ -323,7 +323,7 @@ def test_free_motion_without_gravity_conserves_kinetic_energy(rc):
     assert traj.theta.shape == (151, rc.n) and traj.t[-1] == pytest.approx(0.3)
 
 
-def test_total_energy_is_conserved_with_gravity_and_momentum_about_the_axis():
+def test_total_energy_is_conserved_with_gravity():
     chain = sc.ur5_chain()
     traj = sc.simulate(chain, [0.1, -1.0, 1.2, 0.3, -0.5, 0.2], [0.5, 0.0, -0.3, 1.0, 0.0, 2.0], np.zeros(6), 1e-3, 500)
     E = sc.kinetic_energy(chain, traj.theta, traj.dtheta) + sc.potential_energy(chain, traj.theta)
@@ -459,8 +459,8 @@ def test_broadcast_shapes():
     assert sc.coriolis_forces(chain, np.zeros((0, 6)), np.zeros(6)).shape == (0, 6)
 
 
-def test_modern_robotics_gravity_convention_and_velocity_products_match_textbook_signs():
-    """Holding the UR5 still needs τ = g(θ) and moving it needs the same τ with θ̈ = M⁻¹(τ - c - g)."""
+def test_gravity_forces_hold_the_ur5_still():
+    """τ = g(θ) holds the UR5 still; without gravity the same τ accelerates it by θ̈ = M⁻¹τ."""
     chain = sc.ur5_chain()
     th = np.array([0.0, np.pi / 6, np.pi / 4, np.pi / 3, np.pi / 2, 2 * np.pi / 3])
     hold = sc.gravity_forces(chain, th)
