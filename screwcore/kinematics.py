@@ -107,17 +107,17 @@ def _product(E: np.ndarray) -> np.ndarray:
 
 def _prefixes(E: np.ndarray, upto: int) -> np.ndarray:
     """P[i] = E[0] @ ⋯ @ E[i-1] (P[0] = I) for i < upto: (upto, B, 4, 4)."""
+    if E.shape[1] == 1:  # one configuration: ndarray.dot on single 4 × 4 matrices
+        Q = [_I4, E[0, 0]] if upto > 1 else [_I4]
+        for Ei in E[1 : upto - 1, 0]:
+            Q.append(Q[-1].dot(Ei))
+        return np.array(Q)[:, None]
     P = np.empty((upto,) + E.shape[1:])
     P[0] = _I4
     if upto > 1:
         P[1] = E[0]
-    if E.shape[1] == 1:  # one configuration: np.dot on lists of 4 × 4 views
-        Pv, Ev = list(P[:, 0]), list(E[:, 0])
-        for i in range(2, upto):
-            np.dot(Pv[i - 1], Ev[i - 1], out=Pv[i])
-    else:
-        for i in range(2, upto):
-            np.matmul(P[i - 1], E[i - 1], out=P[i])
+    for i in range(2, upto):
+        np.matmul(P[i - 1], E[i - 1], out=P[i])
     return P
 
 
@@ -129,7 +129,7 @@ def _columns(table: _Screws, P: np.ndarray, J: np.ndarray) -> None:
     Jt[:3] = Y[:, :, :3, 0].transpose(2, 0, 1)
     if B == 1:  # few calls: p × Rω = (p ⊗ Rω) contracted with the Levi-Civita symbol
         p_x_Rw = (P[:, 0, :3, 3, None] * Y[:, 0, None, :3, 0]).reshape(n, 9) @ _EPS
-        np.add(Y[:, 0, :3, 1].T, p_x_Rw.T, out=Jt[3:, :, 0])
+        J[0, 3:] = (Y[:, 0, :3, 1] + p_x_Rw).T
         return
     w0, w1, w2 = Y[:, :, 0, 0], Y[:, :, 1, 0], Y[:, :, 2, 0]
     p0, p1, p2 = P[:, :, 0, 3], P[:, :, 1, 3], P[:, :, 2, 3]
@@ -169,11 +169,13 @@ def _poses(table: _Screws, theta: np.ndarray, M: np.ndarray | None, body: bool) 
     """exp([S_1]θ_1) ⋯ exp([S_n]θ_n), times M on the right (space) or left (body) when M is one (4, 4)."""
     n = table.S.shape[0]
     flat, blocks = _blocks(theta, n)
-    T = np.empty((flat.shape[0], 4, 4))
+    T = np.empty((flat.shape[0], 4, 4)) if len(blocks) > 1 else None
     for b in blocks:
         P = _product(_exps(table, flat[b], n)) if n else _identity(flat[b].shape[:1])
         if M is not None:
-            P = (P.reshape(-1, 4) @ M).reshape(-1, 4, 4) if not body else M @ P
+            P = M @ P if body else (P.reshape(-1, 4) @ M).reshape(-1, 4, 4)
+        if T is None:
+            return P.reshape(theta.shape[:-1] + (4, 4))
         T[b] = P
     return T.reshape(theta.shape[:-1] + (4, 4))
 
