@@ -49,8 +49,9 @@ def tab(browser_tab):
 
 @pytest.fixture
 def notes(tab, monkeypatch):
+    """The tab's notifications, except the 'Loading …' ones shown while a file loads."""
     got = []
-    monkeypatch.setattr(tab, "add_notification", lambda **kw: got.append(kw))
+    monkeypatch.setattr(tab, "add_notification", lambda **kw: None if kw.get("loading") else got.append(kw))
     return got
 
 
@@ -287,7 +288,12 @@ def test_malformed_upload_notifies_naming_the_file_and_the_server_keeps_serving(
     upload(browser, p.upload, "arm.urdf", b"<robot name='r'><link name='a'/><joint name='j' type='screwy'>")
     wait_for(lambda: len(notes) >= 2)
     assert "arm.urdf" in notes[1]["body"] and "screwy" not in notes[1]["title"]
-    assert app.page(tab) is p and not p.closed
+    zero = BAD.replace("[0, 0, 2, 0, 0.5, 0.3]", "[0, 0, 0, 0, 0, 0]")  # loads, but its screw has no axis
+    upload(browser, p.upload, "zero.yaml", zero.encode())
+    wait_for(lambda: len(notes) >= 3)
+    assert "zero" in notes[2]["body"] and "crooked" in notes[2]["body"], notes[2]
+    p = wait_for(lambda: app.page(tab))
+    assert p.robot.name == "Planar 3R" and not p.closed  # the robot on screen before the upload
     p.joint_sliders[0].value = 0.5  # the page still works
     assert "σ_min" in p.singular_readout.content
     other, client = open_tab(app.server)  # and the server still serves new tabs

@@ -8,6 +8,7 @@ It replaces RobotView under the page key "robot" (registered after it)."""
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 from dataclasses import dataclass
 from pathlib import Path
@@ -27,6 +28,7 @@ from .robot import RobotView
 
 DEPENDENT = (250, 200, 0)  # joint screws of a minimal dependent set at a singular configuration
 LINT_ERROR = (230, 30, 30)  # joints with a lint error
+MAX_SCREW = 1e6  # largest |entry| of an edited screw
 
 
 @dataclass
@@ -156,18 +158,32 @@ class RobotDebugView(RobotView):
         if key == self.menu_key() or self.app is None:
             return
         try:
-            robot = sc.load_robot(key)
+            with self.loading(key):
+                robot = sc.load_robot(key)
         except Exception:
             self.robot_menu.value = self.menu_key()  # the menu shows the robot still on screen
             raise
-        self.app.open(self.client, "robot", robot=robot)
+        self.reopen(robot)
+
+    @contextlib.contextmanager
+    def loading(self, what: str):
+        """A 'Loading …' notification in this tab while the block runs (meshes can take seconds)."""
+        note = self.client.add_notification(
+            title=f"Loading {what}…", body="reading the file and its meshes", loading=True, with_close_button=False
+        )
+        try:
+            yield
+        finally:
+            if note is not None:
+                note.remove()
 
     def load_uploaded(self) -> None:
         f = self.upload.value
         if not f.name:
             return
         try:
-            robot = load_upload(f.name, f.content)
+            with self.loading(Path(f.name).name):
+                robot = load_upload(f.name, f.content)
         except RobotFileError as exc:
             self.notify(f"Could not load {Path(f.name).name}", str(exc))
             return
@@ -179,10 +195,12 @@ class RobotDebugView(RobotView):
             raise RuntimeError("no app to open pages with")
         try:
             self.app.open(self.client, "robot", robot=robot, **params)
-        except Exception:
+        except Exception as exc:
             keep = {"theta": self.theta, "rates": self.rates, "original": self.original}
             self.app.open(self.client, "robot", robot=self.robot, **keep)
-            raise
+            errors = [str(f) for f in lint(robot) if f.severity == "error"]
+            why = f" (screw lint: {errors[0]})" if errors else ""
+            raise ValueError(f"cannot draw {robot.name}: {exc}{why}; {self.robot.name} is shown again") from exc
 
     # -- editing a screw ---------------------------------------------------------------------------------
     def joint_labels(self) -> list[str]:
@@ -201,8 +219,10 @@ class RobotDebugView(RobotView):
         if self.robot.dof == 0:
             return
         S = np.array([*self.edit_omega.value, *self.edit_v.value], dtype=float)
-        if not np.all(np.isfinite(S)):
-            raise ValueError(f"screw: ω and v must be finite numbers, got {S.tolist()}")
+        if not np.all(np.isfinite(S)) or np.abs(S).max() > MAX_SCREW:
+            raise ValueError(f"screw: ω and v must be finite numbers up to {MAX_SCREW:g}, got {S.tolist()}")
+        if np.abs(S).max() < 1e-12:
+            raise ValueError("screw: (ω, v) = 0 moves nothing; a joint needs ω ≠ 0 (revolute) or v ≠ 0 (prismatic)")
         original = self.original or self.robot
         screws = self.robot.screws.copy()
         screws[self.edited_index()] = S
