@@ -7,6 +7,9 @@ expressed in the end-effector frame (MR's Ftip): the joints must supply it, so i
 
 τ = M(θ) θ̈ + c(θ, θ̇) + g(θ) + J_bᵀ(θ) f_tip, with c = coriolis_forces, g = gravity_forces and the
 last term end_effector_forces.
+
+The arithmetic is in _kernel.py: one or two configurations run on Python floats, larger batches on
+arrays with one entry per configuration (see benchmarks/bench_dynamics.py for the speeds).
 """
 
 from __future__ import annotations
