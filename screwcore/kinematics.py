@@ -30,9 +30,10 @@ _TABLES_MAX = 64
 _BLOCK = 1024  # configurations per pass: temporaries stay in cache and every BLAS call small enough
 # to run on one thread (OpenBLAS threads a product of m·n·k ≥ 262144, and threads fare badly on a busy machine)
 _I4 = np.eye(4)
-_EPS = np.zeros((9, 3))  # (p ⊗ w).reshape(9) @ _EPS = p × w
-for _a, _b, _c in ((0, 1, 2), (1, 2, 0), (2, 0, 1)):
-    _EPS[3 * _b + _c, _a], _EPS[3 * _c + _b, _a] = 1.0, -1.0
+_EPS = np.zeros((3, 3, 3))  # (p ⊗ w).reshape(9) @ _EPS = p × w: _EPS[b, c, a] = ε_abc
+_EPS[1, 2, 0] = _EPS[2, 0, 1] = _EPS[0, 1, 2] = 1.0
+_EPS[2, 1, 0] = _EPS[0, 2, 1] = _EPS[1, 0, 2] = -1.0
+_EPS = _EPS.reshape(9, 3)
 
 
 def _build_screws(S: np.ndarray) -> _Screws:
@@ -53,7 +54,11 @@ def _build_screws(S: np.ndarray) -> _Screws:
         for i in range(n):
             X_diag[i, :, i, :] = X[i]
         X_diag = X_diag.reshape(4 * n, 16 * n)
-    return _Screws(S, scale, X, WV, X_diag)
+    table = _Screws(S, scale, X, WV, X_diag)
+    for a in table:
+        if a is not None:
+            a.flags.writeable = False  # shared by every call with the same S
+    return table
 
 
 def _screws(S, name: str) -> _Screws:
@@ -159,7 +164,7 @@ def _space_product(R, p, upto: int):
 
 def _blocks(theta: np.ndarray, n: int):
     """theta flattened to (B, n) and the slices of at most _BLOCK configurations covering it."""
-    flat = theta.reshape(-1, n)
+    flat = theta.reshape(math.prod(theta.shape[:-1]), n)
     if flat.shape[0] <= _BLOCK:
         return flat, [slice(None)]
     return flat, [slice(i, i + _BLOCK) for i in range(0, flat.shape[0], _BLOCK)]

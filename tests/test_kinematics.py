@@ -267,6 +267,18 @@ def test_large_batches_are_processed_in_blocks_with_the_same_results(ur5, rng):
         np.testing.assert_allclose(Jb[k], sc.jacobian_body(B, theta[k]), atol=1e-14)
 
 
+def test_degenerate_chains_and_batches(ur5):
+    M, S = ur5
+    none = np.zeros((0, 6))
+    np.testing.assert_array_equal(sc.fk_space(M, none, np.zeros(0)), M)
+    np.testing.assert_array_equal(sc.fk_body(M, none, np.zeros((2, 0))), np.broadcast_to(M, (2, 4, 4)))
+    assert sc.jacobian_space(none, np.zeros((2, 0))).shape == (2, 6, 0)
+    np.testing.assert_array_equal(sc.jacobian_space(S[:1], [0.7]), S[:1].T)  # J of one joint is its screw
+    np.testing.assert_array_equal(sc.jacobian_body(S[:1], [0.7]), S[:1].T)
+    assert sc.fk_space(M, S, np.zeros((0, 6))).shape == (0, 4, 4)
+    assert sc.jacobian_space(S, np.zeros((3, 0, 6))).shape == (3, 0, 6, 6)
+
+
 def test_a_batched_M_broadcasts(ur5, rng):
     M, S = ur5
     Ms = np.stack([M, M @ sc.exp_se3(rng.normal(size=6))])
