@@ -411,3 +411,17 @@ def test_play_advances_theta_and_pause_stops_it(app, tab):
     assert p.theta.value == held
     body = node(tab, p, "motion", "motion", "body")
     assert np.allclose(body.position, [0, 0, 0.1 * held], atol=TOL)  # default pitch 0.1 about z through 0
+
+
+def test_inverted_or_missing_limits_still_give_usable_sliders(app, tab, tmp_path):
+    f = tmp_path / "odd.yaml"
+    f.write_text(
+        "name: odd\nframe: space\nhome: [[1,0,0,1],[0,1,0,0],[0,0,1,0],[0,0,0,1]]\njoints:\n"
+        "  - {name: a, type: revolute, screw: [0,0,1,0,0,0], limits: [2, -2]}\n"
+        "  - {name: b, type: revolute, screw: [0,0,1,0,-0.5,0]}\n"
+    )
+    robot = sc.load_robot(str(f))
+    p = app.open(tab, "robot", robot=robot)
+    lo, hi = sorted(float(x) for x in robot.limits[0])
+    assert (p.joint_sliders[0].min, p.joint_sliders[0].max) == (lo, hi)
+    assert p.joint_sliders[1].min < 0 < p.joint_sliders[1].max
