@@ -46,6 +46,21 @@ SLIDERS_JS = """
 """
 
 
+PANEL_MATH_JS = """
+() => {
+  // The control panel: the smallest ancestor of the Home button that holds a <math> and no <canvas>.
+  const home = [...document.querySelectorAll('button')].find((b) => b.textContent.trim() === 'Home');
+  let panel = home;
+  while (panel && !panel.querySelector('math')) panel = panel.parentElement;
+  if (!panel || panel.querySelector('canvas')) return [];
+  return [...panel.querySelectorAll('math')].map((e) => {
+    const r = e.getBoundingClientRect();
+    return [r.width, r.height, getComputedStyle(e).display];
+  });
+}
+"""
+
+
 @pytest.fixture(scope="module")
 def browser():
     if not os.path.exists(CHROMIUM):
@@ -164,14 +179,10 @@ def test_lesson_page_shows_rendered_math(browser):
         page, watch = new_page(browser)
         page.goto(url)
         page.wait_for_selector("math", state="attached", timeout=120_000)
-        found = page.eval_on_selector_all(
-            "math",
-            "els => els.map(e => { const r = e.getBoundingClientRect();"
-            " return [r.width, r.height, getComputedStyle(e).display]; })",
-        )
+        found = page.evaluate(PANEL_MATH_JS)
         # Chromium lays out MathML it renders as display "inline math" / "block math" (not as unknown inline text)
         rendered = [f for f in found if f[0] > 1 and f[1] > 1 and "math" in f[2]]
-        assert rendered, f"lesson {lesson!r}: no rendered <math> among {found[:5]} ({len(found)} elements)"
+        assert rendered, f"lesson {lesson!r}: no rendered <math> in the panel among {found[:5]} ({len(found)})"
         close_notifications(page)
         page.screenshot(path=str(SHOTS / f"lesson_{lesson}.png"))
         assert not watch.errors, watch.errors
