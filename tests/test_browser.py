@@ -105,6 +105,10 @@ def close_notifications(page) -> None:
 
 
 def test_robot_view_renders_and_follows_a_joint_slider(browser):
+    """The view settles on a non-blank picture; arrow keys on the first joint slider move its value by
+    whole steps (thumb and number box); the settled picture then differs. Camera keys are shielded and
+    the pointer rests on the panel, so with a slider whose callback does nothing the picture stays put
+    and the test fails (checked against a stand-in app whose joint-1 slider had no callback)."""
     SHOTS.mkdir(parents=True, exist_ok=True)
     timings = {}
     t0 = time.monotonic()
