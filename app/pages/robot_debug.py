@@ -88,12 +88,14 @@ class RobotDebugView(RobotView):
                 "uploaded with it, so its links are drawn as simple shapes",
                 order=self.robot_menu.order + 0.01,
             )
-            with gui.add_folder("POE vs the file's kinematics"):
+            after_joints = self.zero.order  # the last control in the Joints folder: these folders come next
+            with gui.add_folder("POE vs the file's kinematics", order=after_joints + 0.1):
                 self.reference_readout = gui.add_markdown("")
-            with gui.add_folder("Jacobian and singularity"):
+            with gui.add_folder("Jacobian and singularity", order=after_joints + 0.2):
                 self.singular_readout = gui.add_markdown("")
                 self.jacobian_readout = gui.add_markdown("")
-            with gui.add_folder("Screw lint", expand_by_default=bool(self.findings or robot.warnings)):
+            lint_open = bool(self.findings or robot.warnings)
+            with gui.add_folder("Screw lint", expand_by_default=lint_open, order=after_joints + 0.3):
                 self.lint_readout = gui.add_markdown(text.lint_text(self.findings, robot.warnings))
             with gui.add_folder("Edit a joint screw", expand_by_default=False):
                 gui.add_markdown("Change one home screw S_i = (ω, v); the POE frame is then compared with the file.")
