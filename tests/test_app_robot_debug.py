@@ -337,3 +337,19 @@ def test_robot_menu_lists_shipped_and_example_robots(app, tab, notes):
     q = app.page(tab)
     assert q is not p and q.robot.joint_types.count("prismatic") == 1 and q.robot_menu.value == "scara_cobra600"
     assert not notes
+
+
+def test_upload_names_and_urdf_mesh_paths_stay_inside_the_upload():
+    from app.robot_upload import upload_name, without_mesh_paths
+
+    assert upload_name("../../etc/robot.yaml") == "robot.yaml"
+    assert upload_name("C:\\Users\\me\\arm.urdf") == "arm.urdf"
+    assert upload_name("..") == "upload"
+    text = (
+        '<robot>\n<link name="a"><visual><geometry>\n<mesh filename="package://pkg/meshes/a.stl"/>\n'
+        "<mesh scale='1 1 1' filename='/abs/path/b.dae'/>\n<mesh filename=\"file:///c.obj\"/>\n"
+        '<mesh filename="../../d.stl"/></geometry></visual></link>\n</robot>\n'
+    )
+    out, n = without_mesh_paths(text)
+    assert n == 4 and out.count("\n") == text.count("\n")
+    assert re.findall(r"filename=['\"]([^'\"]*)", out) == ["a.stl", "b.dae", "c.obj", "d.stl"]
