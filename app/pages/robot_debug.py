@@ -195,10 +195,10 @@ class RobotDebugView(RobotView):
         """Open the robot view for `robot` in this tab; if that fails, this robot again (and say why)."""
         if self.app is None:
             raise RuntimeError("no app to open pages with")
+        keep = {"theta": self.theta, "rates": self.rates, "original": self.original}  # read before closing
         try:
             self.app.open(self.client, "robot", robot=robot, **params)
         except Exception as exc:
-            keep = {"theta": self.theta, "rates": self.rates, "original": self.original}
             self.app.open(self.client, "robot", robot=self.robot, **keep)
             errors = [str(f) for f in lint(robot) if f.severity == "error"]
             why = f" (screw lint: {errors[0]})" if errors else ""
@@ -240,10 +240,11 @@ class RobotDebugView(RobotView):
             reference=ref,
             warnings=list(original.warnings),
         )
+        joint = self.edit_joint.value
         self.reopen(edited, original=original, theta=self.theta, rates=self.rates)
         page = self.app.page(self.client)
         if page is not None and page is not self:
-            page.edit_joint.value = self.edit_joint.value
+            page.edit_joint.value = joint  # the editor stays on the joint just edited
 
     def revert_edit(self) -> None:
         if self.original is not None:
