@@ -127,6 +127,7 @@ class Tab:
     arrows: dict[str, int] = field(default_factory=dict)  # node name -> number of arrows
     visible: dict[str, bool] = field(default_factory=dict)
     updated: set[str] = field(default_factory=set)  # scene nodes updated since last reset
+    errors: list[str] = field(default_factory=list)  # red notifications: a callback failed
 
     def apply(self, payload: dict, buffers: list[memoryview]) -> None:
         for m in payload["messages"]:
@@ -138,6 +139,8 @@ class Tab:
                 self.gui[m["uuid"]]["value"] = m["updates"]["value"]
             elif t == "GuiRemoveMessage":
                 self.gui.pop(m["uuid"], None)
+            elif t == "NotificationShowMessage" and m["props"].get("color") == "red":
+                self.errors.append(f"{m['props']['title']}: {m['props']['body']}")
             elif t == "ArrowMessage":
                 self.arrows[m["name"]] = _count(m["props"]["points"], buffers)
                 self.updated.add(m["name"])
@@ -205,7 +208,10 @@ class Client:
 
     async def set_value(self, uuid: str, value) -> tuple[float, list]:
         sent = await self.send({"type": "GuiUpdateMessage", "uuid": uuid, "updates": {"value": value}})
-        return sent, await self.drain()
+        frames = await self.drain()
+        if self.tab.errors:
+            raise RuntimeError(f"the app showed an error after setting {uuid} to {value}: {self.tab.errors[0]}")
+        return sent, frames
 
 
 def sweep(lo: float, hi: float, step: float, n: int) -> np.ndarray:
@@ -238,6 +244,8 @@ async def drive(port: int, updates: int = UPDATES, pid: int | None = None) -> di
             await c.drain(quiet=1.0, timeout=START_TIMEOUT_S)
             if c.tab.controls("GuiCheckboxMessage", FIELD_WORDS) and c.tab.controls("GuiSliderMessage"):
                 break
+        if c.tab.errors:
+            raise RuntimeError(f"the app showed an error while opening the robot view: {c.tab.errors[0]}")
         boxes = c.tab.controls("GuiCheckboxMessage", FIELD_WORDS)
         if not boxes:
             raise RuntimeError("the robot view has no checkbox whose label mentions the velocity field")
