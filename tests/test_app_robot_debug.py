@@ -353,3 +353,14 @@ def test_upload_names_and_urdf_mesh_paths_stay_inside_the_upload():
     out, n = without_mesh_paths(text)
     assert n == 4 and out.count("\n") == text.count("\n")
     assert re.findall(r"filename=['\"]([^'\"]*)", out) == ["a.stl", "b.dae", "c.obj", "d.stl"]
+
+
+def test_a_joint_slider_poses_link_frames_and_never_resends_meshes(app, tab):
+    from tests.test_app_scene import changed, snapshot
+
+    p = app.open(tab, "robot", robot=sc.load_robot(str(ARM3)))
+    set_theta(p, [0.4, -0.9, 1.3])
+    before = snapshot(tab)
+    p.joint_sliders[1].value = 0.2  # the elbow moves link frames 1 and 2, not the base or link frame 0
+    got = {n for n in changed(before, snapshot(tab)) if "/meshes" in n}
+    assert got == {p.name("meshes", "link1"), p.name("meshes", "link2")}
