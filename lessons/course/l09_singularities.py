@@ -7,7 +7,7 @@ import math
 import numpy as np
 
 import screwcore as sc
-from app.primitives import ChainView, style
+from app.primitives import ChainView, chain_state, style
 from lessons import params as rp
 from lessons import views
 from lessons.course._kinematics import QUARTERS, UR5_SCALE, angles_tex, planar_3r
@@ -32,7 +32,7 @@ POSES = {
     "planar 3R: stretched (θ2 = 0)": ("planar 3R", (30.0, 0.0, 45.0)),
 }
 ELLIPSOIDS = ("linear velocity of the tool origin", "angular velocity", "none")
-ANGULAR_SCALE = 0.15  # m of ellipsoid per rad/s (the linear one: ChainView's 0.3 m per m/s)
+ANGULAR_SCALE = 0.4  # m of drawn ellipsoid per rad/s (the linear one: ChainView, 0.3 m per drawn m/s)
 HIGHLIGHT = (230, 30, 30)
 
 
@@ -197,16 +197,15 @@ How screws become dependent — for lines (revolute joints), by geometry:
 - two axes on one line (collinear) give one twist, not two;
 - parallel axes: four give only three independent twists (one rotation and two translations), three
   lying in one plane only two;
-- three axes through one point, or lying in one plane, span only three (the rotations about that point,
-  or the screws of that plane);
+- four axes through one point, or four lying in one plane, span only three (the rotations about that
+  point, or the lines of that plane); three through one point *and* in one plane only two;
 - more subtle combinations of all six, found by the rank of $J$.
 
 **The UR5 (Modern Robotics' model, $\theta_1 = 0$).** Joints 2, 3 and 4 are always parallel (along $y$).
 
-- *Wrist:* $\theta_5 = 0$ (or $\pi$) turns axis 6 parallel to them: four parallel axes, rank 5. The
-  wrist can no longer turn the tool about the lost axis: the angular-velocity ellipsoid goes flat.
+- *Wrist:* $\theta_5 = 0$ (or $\pi$) turns axis 6 parallel to them: four parallel axes, rank 5.
 - *Elbow:* $\theta_3 = 0$ (or $\pi$) puts axes 2, 3, 4 in one plane: the arm is stretched (or folded)
-  and cannot move the wrist along itself.
+  and can hardly move the wrist along itself.
 - *Shoulder:* the wrist point, where axes 5 and 6 meet, lies in the plane through axis 1 parallel to
   axes 2–4. Then a force along $y$ through the wrist point meets or is parallel to every axis: the six
   screws are all reciprocal to it (lesson 11) and so are dependent. With $\theta_3 = -90°$, $\theta_4 = 0$
@@ -220,7 +219,9 @@ singular values of $J_v$ along its left singular vectors; the angular velocities
 (from $J_\omega$). Yoshikawa's measure $w = \sigma_1\sigma_2\cdots$ is proportional to its volume. A
 flat direction is a direction the tool can hardly move in, and (lesson 12) one in which it can push
 hard with little torque. ($J_s$ mixes rad/s and m/s, so its $\sigma$s depend on the unit of length;
-their vanishing does not.)
+their vanishing does not.) The two 3-D ellipsoids are only shadows of the 6-D picture: the lost
+direction is a twist, which may mix rotation and translation, so at a singularity neither ellipsoid
+need be flat. The rank of $J$ decides.
 
 **Example.** A planar arm with 1 m links at $\theta = (0, \pi/2, 0)$: joints at $(0, 0)$, $(1, 0)$,
 $(1, 1)$, tool at $(1, 2)$. With $r_i = p - q_i = (1, 2), (0, 2), (0, 1)$ the tool velocity's ellipse has
@@ -229,9 +230,12 @@ parallel and the ellipse collapses to a segment across the arm.
 
 **In the scene:** pick a pose, then nudge the joints with the $\Delta\theta$ sliders. The joint screws
 that are dependent light up red; the readout gives the report, the smallest singular value of $J_s$
-and the ellipsoid's semi-axes. Start from *UR5: wrist singularity* and move $\Delta\theta_5$ a few
-degrees: the angular ellipsoid opens again. From the elbow pose, watch the linear ellipsoid thin as
-$\Delta\theta_3 \to 0$. The UR5 is drawn {scale}× enlarged.
+and the ellipsoid's semi-axes. Start from *UR5: wrist singularity* with the angular ellipsoid: in this
+pose axis 5 is vertical like axis 1, so the angular velocities lose a direction too and the ellipsoid
+is flat. Move $\Delta\theta_4$: the ellipsoid opens, yet the arm stays singular ($\theta_5$ is still 0).
+Move $\Delta\theta_5$ instead: the red lines go out and $\sigma_6$ grows. From the elbow pose, watch the
+linear ellipsoid thin as $\Delta\theta_3 \to 0$; at the shoulder pose no ellipsoid is flat at all.
+The UR5 is drawn {scale}× enlarged.
 """.replace("{scale}", f"{UR5_SCALE:g}")
 
     def build(self):
@@ -245,10 +249,12 @@ $\Delta\theta_3 \to 0$. The UR5 is drawn {scale}× enlarged.
             ("planar 3R", sc.load_robot("planar_3r"), 1.0),
         ):
             slug = key.replace(" ", "_")
+            drawn = robot.scaled(scale)  # the readouts use `robot`; only the picture is enlarged
             self.models[key] = {
-                "root": self.scene.add_frame(self.name(slug), show_axes=False, scale=scale),
+                "root": self.scene.add_frame(self.name(slug), show_axes=False),
                 "robot": robot,
-                "chain": ChainView(self.scene, self.name(slug, "chain"), robot),
+                "drawn": drawn,
+                "chain": ChainView(self.scene, self.name(slug, "chain"), drawn),
                 "angular": self.scene.add_icosphere(
                     self.name(slug, "angular"), radius=1.0, color=style.OMEGA, opacity=0.35, subdivisions=3
                 ),
@@ -267,7 +273,7 @@ $\Delta\theta_3 \to 0$. The UR5 is drawn {scale}× enlarged.
             m["root"].visible = k == key
             pose = np.asarray(base if k == key else POSES[f"{k}: general"][1], dtype=float)
             theta = np.radians(pose + [s.value for s in self.offsets[:n]])
-            state = m["chain"].update(theta)
+            state = m["chain"].update(theta)  # the drawn arm: the picture
             report = singularity_report(robot, theta)
             m["chain"].ellipsoid_visible = which == ELLIPSOIDS[0]
             R, radii = geometry.ellipsoid_pose(state.tool.angular_axes)
@@ -275,10 +281,10 @@ $\Delta\theta_3 \to 0$. The UR5 is drawn {scale}× enlarged.
             ang.visible = which == ELLIPSOIDS[1]
             ang.position = tuple(state.T[:3, 3])
             ang.wxyz = tuple(style.wxyz(R))
-            ang.scale = tuple(float(x) for x in np.maximum(radii * ANGULAR_SCALE, 1e-4))
+            ang.scale = tuple(float(x) for x in np.maximum(radii * ANGULAR_SCALE, 0.02))  # a flat one stays visible
             joints = state.frames[:-1, :3, 3]
             idx = report.dependent
-            size = 0.6 * float(np.abs(robot.link_frames[:, :3, 3]).max())
+            size = 0.6 * float(np.abs(m["drawn"].link_frames[:, :3, 3]).max())
             if idx:
                 centre = geometry.nearest_axis_point(state.axes.point[idx], state.axes.direction[idx], joints[idx])
                 half = state.axes.direction[idx] * size
@@ -287,11 +293,12 @@ $\Delta\theta_3 \to 0$. The UR5 is drawn {scale}× enlarged.
                 m["dependent"].update(np.zeros((1, 2, 3)), visible=False)
             if k != key:
                 continue
-            lin = np.sort(np.linalg.norm(state.tool.linear_axes, axis=-2))[::-1]
-            angular = np.sort(radii)[::-1]
-            sv = state.screws.singular_values
+            real = chain_state(robot, theta, body=False)  # the numbers: the real arm
+            lin = np.sort(np.linalg.norm(real.tool.linear_axes, axis=-2))[::-1]
+            angular = np.sort(np.linalg.norm(real.tool.angular_axes, axis=-2))[::-1]
+            sv = real.screws.singular_values
             dims = 2 if k == "planar 3R" else 3  # the planar arm's tool moves in its plane only
-            cond = "\\infty" if math.isinf(state.condition) else num(state.condition, 1)
+            cond = "\\infty" if math.isinf(real.condition) else num(real.condition, 1)
             self.show(
                 self.values,
                 f"$\\theta = {vec(np.degrees(theta), 1)}$°  \n"

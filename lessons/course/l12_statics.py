@@ -17,8 +17,8 @@ from lessons.lesson import Lesson
 
 G = 10.0  # m/s², rounded for hand work in the exercises
 ROBOTS = {  # key: (robot name, drawing scale, m of force arrow per N, m of torque arrow per N·m)
-    "planar 3R": ("planar_3r", 1.0, 0.1, 0.04),
-    "UR5": ("ur5", UR5_SCALE, 0.03, 0.03),
+    "planar 3R": ("planar_3r", 1.0, 0.2, 0.08),
+    "UR5": ("ur5", UR5_SCALE, 0.05, 0.06),
 }
 TORQUE_COLORS = ((38, 110, 210), (220, 50, 47))  # τ ≥ 0, τ < 0
 
@@ -197,8 +197,9 @@ it has no lever arm about them.
 
 **Singular configurations carry some wrenches for free.** The wrenches with $J^{\mathsf T}F = 0$ are the
 ones reciprocal to every joint screw: the structure holds them with no torque at all. Away from
-singularities a 6-joint arm has none; at a singularity (lesson 9) there is one, and the torques for
-wrenches near it can be small, while holding other wrenches can take large torques. The planar arm
+singularities a 6-joint arm has none; at a singularity (lesson 9) there is at least one, and near a
+singularity the wrenches close to it need only small torques: the arm can push hard that way with
+weak motors (and, the other side of the coin, it can hardly move that way). The planar arm
 always carries the out-of-plane wrenches ($f_z$, $m_x$, $m_y$) in its bearings.
 
 **In the scene:** set the joints and the tool's force $f$ and couple $c$ (in space axes, at the tool
@@ -213,7 +214,7 @@ The UR5 is drawn {scale}× enlarged.
         self.robot_choice = self.dropdown("robot", tuple(ROBOTS))
         angles = (0.0, 90.0, 0.0, 0.0, 90.0, 0.0)
         self.joints = [self.slider(f"θ{i + 1} (°)", -180.0, 180.0, 1.0, angles[i]) for i in range(6)]
-        start = (1.0, 0.0, 0.0)
+        start = (4.0, 0.0, 0.0)
         self.f = [self.slider(f"tool force f{a} (N)", -10.0, 10.0, 0.5, v) for a, v in zip("xyz", start)]
         self.c = [self.slider(f"tool couple c{a} (N·m)", -5.0, 5.0, 0.5, 0.0) for a in "xyz"]
         self.values = self.readout()
@@ -221,10 +222,16 @@ The UR5 is drawn {scale}× enlarged.
             (np.zeros(2), np.zeros(2)),
             (
                 {"label": "joint"},
-                {"label": "τ (N·m)", "stroke": "rgb(38, 110, 210)", "fill": "rgba(38, 110, 210, 0.5)"},
+                {
+                    "label": "τ (N·m)",
+                    "stroke": "rgb(38, 110, 210)",
+                    "fill": "rgba(38, 110, 210, 0.5)",
+                    "points": {"show": False},
+                },
             ),
+            axes=({"label": "joint", "incrs": (1.0,)}, {"label": "τ (N·m)", "space": 20.0}),
             title="joint torques τ = Jᵀ F",
-            aspect=1.6,
+            aspect=1.1,
             legend={"show": False},
         )
         self._gui_handles.append(self.chart)
@@ -232,14 +239,14 @@ The UR5 is drawn {scale}× enlarged.
         for key, (name, scale, force_scale, torque_scale) in ROBOTS.items():
             slug = key.replace(" ", "_")
             robot = sc.load_robot(name)
+            drawn = robot.scaled(scale)  # the numbers use `robot`; only the picture is enlarged
             model = {
-                "root": self.scene.add_frame(self.name(slug), show_axes=False, scale=scale),
+                "root": self.scene.add_frame(self.name(slug), show_axes=False),
                 "robot": robot,
-                "scale": scale,
                 "force_scale": force_scale,
                 "torque_scale": torque_scale,
-                "tool": None,
-                "chain": ChainView(self.scene, self.name(slug, "chain"), robot),
+                "tool": None,  # the drawn tool position
+                "chain": ChainView(self.scene, self.name(slug, "chain"), drawn),
                 "wrench": WrenchView(self.scene, self.name(slug, "wrench"), scale=force_scale, line_length=2.0),
                 "torques": [
                     views.Arrows(self.scene, self.name(slug, f"torques{k}"), color, 0.015, 0.045, 0.09)
@@ -248,51 +255,54 @@ The UR5 is drawn {scale}× enlarged.
             }
             model["chain"].ellipsoid_visible = False
             handle = self.scene.add_transform_controls(
-                self.name(f"drag_{slug}"), scale=0.35, disable_rotations=True, depth_test=False
+                self.name(slug, "drag"), scale=0.35, disable_rotations=True, depth_test=False
             )
             handle.on_update(self._guard(lambda event, key=key: self._dragged(key, event.target.position)))
             model["drag"] = handle
             self.models[key] = model
 
     def _dragged(self, key: str, position) -> None:
-        """The force arrow's tip was dragged to `position` (world): set the force sliders."""
+        """The force arrow's tip was dragged to `position`: set the force sliders."""
         with self.lock:
             m = self.models[key]
             if self.closed or m["tool"] is None:
                 return
-            f = (np.asarray(position) / m["scale"] - m["tool"]) / m["force_scale"]
+            f = (np.asarray(position) - m["tool"]) / m["force_scale"]
         for slider, value in zip(self.f, f):
             slider.value = float(np.clip(np.round(value / slider.step) * slider.step, slider.min, slider.max))
 
     def update(self):
-        """Both arms are kept up to date (the hidden one too), so switching robots shows the current values."""
+        """Both arms are kept up to date (the hidden one too), so switching robots shows the current values.
+        The picture uses the drawn (possibly enlarged) arm, the torques and the readout the real one."""
         key = self.robot_choice.value
         f = np.array([s.value for s in self.f])
         c = np.array([s.value for s in self.c])
         for i, s in enumerate(self.joints):
             s.visible = i < self.models[key]["robot"].dof
         for k, m in self.models.items():
-            m["root"].visible = m["drag"].visible = k == key
+            m["root"].visible = k == key
             robot = m["robot"]
             theta = np.radians([s.value for s in self.joints[: robot.dof]])
-            state = m["chain"].update(theta)
-            p = state.T[:3, 3]
+            T, J_s = robot.fk_jacobian(theta)
+            p = T[:3, 3]
             F = sc.wrench_from_force(f, p, c)
-            tau = sc.joint_torques(state.J_s, F)
-            m["tool"] = p
-            m["drag"].position = tuple(m["scale"] * (p + f * m["force_scale"]))
+            tau = sc.joint_torques(J_s, F)
+            drawn = m["chain"].update(theta)
+            tool = drawn.T[:3, 3]
+            m["tool"] = tool
+            m["drag"].position = tuple(tool + f * m["force_scale"])
             m["wrench"].visible = bool(np.any(F))
             if np.any(F):
-                m["wrench"].update(F, p, f, c)
-            joints = state.frames[:-1, :3, 3]
-            arrows = state.axes.direction * (tau * m["torque_scale"])[:, None]
+                m["wrench"].update(sc.wrench_from_force(f, tool, c), tool, f, c)  # the same load, drawn
+            joints = drawn.frames[:-1, :3, 3]
+            arrows = drawn.axes.direction * (tau * m["torque_scale"])[:, None]
             for sign, arrow in zip((tau >= 0, tau < 0), m["torques"]):
                 arrow.update(joints[sign], arrows[sign], visible=bool(sign.any()))
             if k != key:
                 continue
-            F_b = sc.transform_wrench(sc.inv_se3(state.T), F)
+            F_b = sc.transform_wrench(sc.inv_se3(T), F)
             tau_b = sc.joint_torques(sc.jacobian_body(robot.body_screws, theta), F_b)
-            carried = sc.reciprocal_wrenches(state.J_s.T, tol=1e-6)
+            carried = sc.reciprocal_wrenches(J_s.T, tol=1e-6)
             self._chart(tau)
             self.show(
                 self.values,
