@@ -11,7 +11,7 @@ from lessons.exercise import Exercise
 from lessons.latexfmt import mat, num, vec
 from lessons.lesson import Lesson
 
-FORCE_SCALE = 0.3  # m of arrow per N
+FORCE_SCALE = 0.5  # m of arrow per N
 Z = np.array([0.0, 0.0, 1.0])
 JOINT_POINT = np.array([1.0, 0.0, 0.0])
 JOINTS = {
@@ -21,6 +21,11 @@ JOINTS = {
     "cylindrical (two freedoms)": (0.0, np.inf),
 }
 POWER_TOL = 1e-9
+
+
+def _sum(a: float, b: float) -> str:
+    """'a + b' or 'a - |b|' (LaTeX)."""
+    return f"{num(a, 3)} {'-' if b < 0 else '+'} {num(abs(b), 3)}"
 
 
 def _joint_twists(kind: str) -> np.ndarray:
@@ -251,8 +256,8 @@ basis of the wrenches the joint carries (their pitches vary: all are reciprocal 
         self.show(
             self.values,
             f"$V = {vec(V, 3)}$, $F = {vec(F, 3)}$  \n"
-            f"$P = \\omega\\cdot m + v\\cdot f = {num(V[:3] @ F[:3], 3)} + {num(V[3:] @ F[3:], 3)} = {num(P, 3)}$ W  \n"
-            f"$P = f\\cdot v_q + c\\cdot\\omega = {num(f @ v_q, 3)} + {num(c @ V[:3], 3)}$ W  \n"
+            f"$P = \\omega\\cdot m + v\\cdot f = {_sum(V[:3] @ F[:3], V[3:] @ F[3:])} = {num(P, 3)}$ W  \n"
+            f"$P = f\\cdot v_q + c\\cdot\\omega = {_sum(f @ v_q, c @ V[:3])} = {num(P, 3)}$ W  \n"
             f"{verdict}  \n"
             f"constraint wrenches (rows, reciprocal to the joint): ${mat(W, 2)}$",
         )
