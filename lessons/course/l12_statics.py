@@ -309,8 +309,8 @@ The UR5 is drawn {scale}× enlarged.
                 f"$F_s = (p\\times f + c, f) = {vec(F, 3)}$  \n"
                 f"$\\tau = J_s^{{\\mathsf T}}F_s = {vec(tau, 3)}$ N·m  \n"
                 f"$J_b^{{\\mathsf T}}F_b = {vec(tau_b, 3)}$ (the same)  \n"
-                f"tool at $p = {vec(p, 3)}$ m; wrenches held with zero torque: a "
-                f"{len(carried)}-dimensional system",
+                f"tool at $p = {vec(p, 3)}$ m; wrenches held with zero torque: "
+                + (f"a {len(carried)}-dimensional system" if len(carried) else "none (not singular)"),
             )
 
     def _chart(self, tau) -> None:
