@@ -58,11 +58,13 @@ def check_rotation(R: np.ndarray, name: str) -> None:
         raise ValueError(f"{name} is not a rotation: det R = -1 (a reflection)")
 
 
-def as_transform(T, name: str) -> np.ndarray:
+def as_transform(T, name: str, entry_major: bool = False) -> np.ndarray:
     """Return ``T`` as float64 (..., 4, 4), checking its rotation block and bottom row.
 
     Small inputs (up to four transforms) that passed before are recognised by their bytes and not
-    checked again, so that a loop calling with the same home pose M pays for its check once."""
+    checked again, so that a loop calling with the same home pose M pays for its check once.
+    With ``entry_major``, a large batch is returned as a (..., 4, 4) view of a (4, 4, ...) copy, so that
+    every entry T[..., i, j] is a contiguous array (much faster to compute with entry by entry)."""
     try:
         a = np.asarray(T, dtype=np.float64)
         key = (a.shape, a.tobytes()) if a.size <= 64 else None
@@ -71,6 +73,8 @@ def as_transform(T, name: str) -> np.ndarray:
     if key is not None and key in _CHECKED:
         return a
     T = as_array(T, name, (4, 4))
+    if entry_major and T.size > 64:
+        T = np.moveaxis(np.ascontiguousarray(np.moveaxis(T, (-2, -1), (0, 1))), (0, 1), (-2, -1))
     check_rotation(T[..., :3, :3], f"{name}[:3, :3]")
     bottom = np.abs(T[..., 3, :] - (0.0, 0.0, 0.0, 1.0)).max(initial=0.0)
     if bottom > ORTHONORMAL_TOL:

@@ -57,14 +57,15 @@ _D_SERIES = (1 / 12, 1 / 720, 1 / 30240, 1 / 1209600)  # (1 - (θ/2)cot(θ/2))/�
 def _log_rp(R: np.ndarray, p: np.ndarray) -> np.ndarray:
     """V = (ω, v) with v = (I - ½[ω] + D[ω]²) p = (1 - Dθ²) p - ½ ω × p + D (ω·p) ω, D = (1 - (θ/2)cot(θ/2))/θ²."""
     w, theta = _log_so3(R)
-    safe = np.maximum(theta, _SMALL)  # the closed form is replaced below 0.1
-    D = (1.0 - 0.5 * safe / np.tan(0.5 * safe)) / (safe * safe)
+    safe = np.maximum(theta, _SMALL)  # the closed forms are replaced below 0.1
+    f = 0.5 * safe / np.tan(0.5 * safe)  # (θ/2)cot(θ/2) = 1 - Dθ²
+    D = (1.0 - f) / (safe * safe)
     small = theta < _SMALL
     if small.any():
         D = np.where(small, _series(theta * theta, _D_SERIES), D)
+        f = np.where(small, 1.0 - D * (theta * theta), f)
     w0, w1, w2 = w[..., 0], w[..., 1], w[..., 2]
     p0, p1, p2 = p[..., 0], p[..., 1], p[..., 2]
-    f = 1.0 - D * (theta * theta)
     g = D * (w0 * p0 + w1 * p1 + w2 * p2)
     V = np.empty(np.broadcast_shapes(w.shape, p.shape)[:-1] + (6,))
     V[..., :3] = w
@@ -77,7 +78,7 @@ def _log_rp(R: np.ndarray, p: np.ndarray) -> np.ndarray:
 def log_se3(T) -> np.ndarray:
     """V = (ω, v) with exp([V]) = T, |ω| ∈ [0, π]:
     v = (I - ½[ω] + ((1 - (θ/2)cot(θ/2))/θ²)[ω]²) p."""
-    T = as_transform(T, "T")
+    T = as_transform(T, "T", entry_major=True)
     return _log_rp(T[..., :3, :3], T[..., :3, 3])
 
 

@@ -139,32 +139,35 @@ def _log_so3(R: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     θ near π: Q = (R + Rᵀ)/2 - cosθ I = (1 - cosθ) n nᵀ, and n is the column k of Q with the largest
     diagonal divided by sqrt(Q_kk (1 - cosθ)), its sign that of a_k (positive when a_k is rounding noise).
     """
-    a0, a1, a2 = (
-        0.5 * (R[..., 2, 1] - R[..., 1, 2]),
-        0.5 * (R[..., 0, 2] - R[..., 2, 0]),
-        0.5 * (R[..., 1, 0] - R[..., 0, 1]),
-    )
-    sin_t = np.sqrt(a0 * a0 + a1 * a1 + a2 * a2)
-    cos_t = 0.5 * (R[..., 0, 0] + R[..., 1, 1] + R[..., 2, 2] - 1.0)
-    theta = np.arctan2(sin_t, cos_t)
-    scale = theta / np.where(sin_t > 0, sin_t, 1.0)
+    a0, a1, a2 = R[..., 2, 1] - R[..., 1, 2], R[..., 0, 2] - R[..., 2, 0], R[..., 1, 0] - R[..., 0, 1]  # 2a
+    sin2 = np.sqrt(a0 * a0 + a1 * a1 + a2 * a2)  # 2 sinθ
+    cos2 = R[..., 0, 0] + R[..., 1, 1] + R[..., 2, 2] - 1.0  # 2 cosθ
+    theta = np.arctan2(sin2, cos2)
+    scale = theta / np.where(sin2 > 0, sin2, 1.0)
     w = np.empty(R.shape[:-1])
     w[..., 0], w[..., 1], w[..., 2] = a0 * scale, a1 * scale, a2 * scale
-    far = cos_t < _FAR
-    if far.any():
-        w[far] = _axis_near_pi(R[far], cos_t[far], theta[far])
+    cos_t = 0.5 * cos2
+    far = np.flatnonzero(cos_t < _FAR)
+    if far.size:
+        w.reshape(-1, 3)[far] = _axis_near_pi(R.reshape(-1, 3, 3), far, cos_t.reshape(-1)[far], theta.reshape(-1)[far])
     return w, theta
 
 
-def _axis_near_pi(R: np.ndarray, cos_t: np.ndarray, theta: np.ndarray) -> np.ndarray:
-    """θ n for rotations (k, 3, 3) near θ = π, from the column of Q = (R + Rᵀ)/2 - cosθ I of largest diagonal."""
-    d = np.stack([R[:, 0, 0], R[:, 1, 1], R[:, 2, 2]], axis=-1) - cos_t[:, None]
-    k = np.argmax(d, axis=-1)
-    rows = np.arange(k.size)
-    col = 0.5 * (R[rows, :, k] + R[rows, k, :])  # column k of (R + Rᵀ)/2 …
-    col[rows, k] = d[rows, k]  # … with cosθ taken off its diagonal entry
-    ak = 0.5 * (R[rows, (k + 2) % 3, (k + 1) % 3] - R[rows, (k + 1) % 3, (k + 2) % 3])  # a_k = sinθ n_k
-    scale = np.where(ak < -_PI_NOISE, -theta, theta) / np.sqrt(np.maximum(d[rows, k] * (1.0 - cos_t), 1e-300))
+def _axis_near_pi(R: np.ndarray, far: np.ndarray, cos_t: np.ndarray, theta: np.ndarray) -> np.ndarray:
+    """θ n for the rotations R[far] (R (N, 3, 3)) near θ = π: n from the column of
+    Q = (R + Rᵀ)/2 - cosθ I = (1 - cosθ) n nᵀ with the largest diagonal."""
+    r = [[R[:, i, j][far] for j in range(3)] for i in range(3)]
+    d0, d1, d2 = r[0][0] - cos_t, r[1][1] - cos_t, r[2][2] - cos_t
+    q01, q02, q12 = 0.5 * (r[0][1] + r[1][0]), 0.5 * (r[0][2] + r[2][0]), 0.5 * (r[1][2] + r[2][1])
+    k0 = (d0 >= d1) & (d0 >= d2)
+    k1 = ~k0 & (d1 >= d2)
+    col = np.empty(cos_t.shape + (3,))
+    col[:, 0] = np.where(k0, d0, np.where(k1, q01, q02))
+    col[:, 1] = np.where(k0, q01, np.where(k1, d1, q12))
+    col[:, 2] = np.where(k0, q02, np.where(k1, q12, d2))
+    dk = np.where(k0, d0, np.where(k1, d1, d2))
+    ak = np.where(k0, r[2][1] - r[1][2], np.where(k1, r[0][2] - r[2][0], r[1][0] - r[0][1]))  # 2 sinθ n_k
+    scale = np.where(ak < -2 * _PI_NOISE, -theta, theta) / np.sqrt(np.maximum(dk * (1.0 - cos_t), 1e-300))
     return col * scale[:, None]
 
 
