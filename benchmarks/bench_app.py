@@ -5,7 +5,8 @@
 tab; every server frame is [8 B msgpack size][8 B compressed size][zstd msgpack][binary buffers]). It turns
 the velocity field on (and gives the joint rates non-zero values so the field is not all zero), then moves
 the first joint slider with GuiUpdateMessages, one at a time, waiting after each until the server has been
-quiet for QUIET_S.
+quiet for QUIET_S: first from the pose the page opens with (θ = 0, a singular pose of the UR5, where the
+view explains which screws are dependent), then with the other joints at a generic pose.
 
 Per update: server time = the server's own `timestampSec` stamp on the last frame the update caused
 (perf_counter, CLOCK_MONOTONIC on Linux, shared by both processes) minus the moment the client sent the
@@ -34,7 +35,7 @@ import viser
 import zstandard
 
 ROOT = Path(__file__).resolve().parent.parent
-UPDATES = 200
+UPDATES = 150
 WARMUP = 10
 QUIET_S = 0.08  # > 4 viser message windows (1/60 s each)
 UPDATE_TIMEOUT_S = 5.0
@@ -42,6 +43,7 @@ START_TIMEOUT_S = 90.0
 MIN_ARROWS = 1000
 TARGETS = {"median_ms": 5.0, "p95_ms": 15.0, "kb": 40.0}
 FIELD_WORDS = ("field",)
+GENERIC_POSE = (-0.6, 1.1, -0.5, 0.8, 0.3)  # joints 2.. for the second sweep (the UR5 at θ = 0 is singular)
 RATE_WORDS = ("rate", "θ̇", "dot", "speed", "velocity")
 
 
@@ -261,36 +263,43 @@ async def drive(port: int, updates: int = UPDATES, pid: int | None = None) -> di
         if not joints:
             raise RuntimeError("the robot view has no joint slider")
         joint = joints[0]
-        arrows = c.tab.shown_arrows()
-        lo, hi, step = joint["props"]["min"], joint["props"]["max"], joint["props"]["step"] or 0.01
-        values = sweep(lo, hi, step, updates + WARMUP)
-        server_ms, round_ms, nbytes, frames_per, field_updates = [], [], [], [], 0
-        cpu0 = float("nan")
-        for k, v in enumerate(values):
-            if k == WARMUP and pid is not None:
-                cpu0 = cpu_seconds(pid)
-            c.tab.updated.clear()
-            sent, frames = await c.set_value(joint["uuid"], float(v))
-            if not frames:
-                raise RuntimeError(f"no scene message after setting {joint['label']!r} to {v}")
-            if k < WARMUP:
-                continue
-            server_ms.append(1e3 * (frames[-1][2] - sent))
-            round_ms.append(1e3 * (frames[-1][0] - sent))
-            nbytes.append(sum(f[1] for f in frames))
-            frames_per.append(len(frames))
-            field_updates += any(n in c.tab.updated for n in c.tab.arrows)
-        cpu = (cpu_seconds(pid) - cpu0) if pid is not None else float("nan")
-        return {
-            "cpu_ms": 1e3 * cpu / max(len(server_ms), 1),
-            "joint": joint["label"],
-            "arrows": arrows,
-            "server_ms": np.array(server_ms),
-            "round_ms": np.array(round_ms),
-            "bytes": np.array(nbytes),
-            "frames": np.array(frames_per),
-            "field_updates": field_updates,
-        }
+        results = {"arrows": c.tab.shown_arrows(), "joint": joint["label"]}
+        results["home pose"] = await sweep_joint(c, joint, updates, pid)
+        for other, value in zip(joints[1:], GENERIC_POSE):  # then away from the home pose, which is singular
+            await c.set_value(other["uuid"], float(np.clip(value, other["props"]["min"], other["props"]["max"])))
+        results["generic pose"] = await sweep_joint(c, joint, updates, pid)
+        return results
+
+
+async def sweep_joint(c: Client, joint: dict, updates: int, pid: int | None) -> dict:
+    """Move one slider `updates` times (after WARMUP untimed ones); times, bytes and CPU per update."""
+    lo, hi, step = joint["props"]["min"], joint["props"]["max"], joint["props"]["step"] or 0.01
+    values = sweep(lo, hi, step, updates + WARMUP)
+    server_ms, round_ms, nbytes, frames_per, field_updates = [], [], [], [], 0
+    cpu0 = float("nan")
+    for k, v in enumerate(values):
+        if k == WARMUP and pid is not None:
+            cpu0 = cpu_seconds(pid)
+        c.tab.updated.clear()
+        sent, frames = await c.set_value(joint["uuid"], float(v))
+        if not frames:
+            raise RuntimeError(f"no scene message after setting {joint['label']!r} to {v}")
+        if k < WARMUP:
+            continue
+        server_ms.append(1e3 * (frames[-1][2] - sent))
+        round_ms.append(1e3 * (frames[-1][0] - sent))
+        nbytes.append(sum(f[1] for f in frames))
+        frames_per.append(len(frames))
+        field_updates += any(n in c.tab.updated for n in c.tab.arrows)
+    cpu = (cpu_seconds(pid) - cpu0) if pid is not None else float("nan")
+    return {
+        "cpu_ms": 1e3 * cpu / max(len(server_ms), 1),
+        "server_ms": np.array(server_ms),
+        "round_ms": np.array(round_ms),
+        "bytes": np.array(nbytes),
+        "frames": np.array(frames_per),
+        "field_updates": field_updates,
+    }
 
 
 def measure(updates: int = UPDATES) -> dict:
@@ -304,27 +313,35 @@ def measure(updates: int = UPDATES) -> dict:
 
 def table():
     r = measure()
-    s, rt, b = r["server_ms"], r["round_ms"], r["bytes"] / 1024
-    n = len(s)
+    phases = ("home pose", "generic pose")
 
-    def ok(x, target):
-        return "yes" if x <= target else "NO"
+    def ok(values, target):
+        return "yes" if all(v <= target for v in values) else "NO"
 
+    def stat(f):
+        return [float(f(r[p])) for p in phases]
+
+    n = len(r["home pose"]["server_ms"])
+    med = stat(lambda x: np.median(x["server_ms"]))
+    p95 = stat(lambda x: np.percentile(x["server_ms"], 95))
+    kb_med = stat(lambda x: np.median(x["bytes"]) / 1024)
+    kb_max = stat(lambda x: np.max(x["bytes"]) / 1024)
+    changed = [r[p]["field_updates"] for p in phases]
     rows = [
-        ["arrows in the shown velocity field", r["arrows"], f">= {MIN_ARROWS}", ok(-r["arrows"], -MIN_ARROWS)],
-        ["updates that changed the field", f"{r['field_updates']}/{n}", "all", ok(n - r["field_updates"], 0)],
-        ["server time, median (ms)", float(np.median(s)), f"<= {TARGETS['median_ms']}", ok(np.median(s), 5.0)],
-        ["server time, p95 (ms)", float(np.percentile(s, 95)), f"<= {TARGETS['p95_ms']}", ok(np.percentile(s, 95), 15)],
-        ["server CPU time per update (ms)", float(r["cpu_ms"]), "", ""],
-        ["round trip, median (ms)", float(np.median(rt)), "", ""],
-        ["round trip, p95 (ms)", float(np.percentile(rt, 95)), "", ""],
-        ["KB sent per update, median", float(np.median(b)), f"<= {TARGETS['kb']}", ok(np.median(b), 40.0)],
-        ["KB sent per update, max", float(np.max(b)), f"<= {TARGETS['kb']}", ok(np.max(b), 40.0)],
-        ["frames per update, median", float(np.median(r["frames"])), "", ""],
+        ["arrows in the shown velocity field", r["arrows"], "", f">= {MIN_ARROWS}", ok([-r["arrows"]], -MIN_ARROWS)],
+        ["updates that changed the field", *(f"{k}/{n}" for k in changed), "all", ok([n - k for k in changed], 0)],
+        ["server time, median (ms)", *med, f"<= {TARGETS['median_ms']}", ok(med, TARGETS["median_ms"])],
+        ["server time, p95 (ms)", *p95, f"<= {TARGETS['p95_ms']}", ok(p95, TARGETS["p95_ms"])],
+        ["server CPU time per update (ms)", *stat(lambda x: x["cpu_ms"]), "", ""],
+        ["round trip, median (ms)", *stat(lambda x: np.median(x["round_ms"])), "", ""],
+        ["round trip, p95 (ms)", *stat(lambda x: np.percentile(x["round_ms"], 95)), "", ""],
+        ["KB sent per update, median", *kb_med, f"<= {TARGETS['kb']}", ok(kb_med, TARGETS["kb"])],
+        ["KB sent per update, max", *kb_max, f"<= {TARGETS['kb']}", ok(kb_max, TARGETS["kb"])],
+        ["frames per update, median", *stat(lambda x: np.median(x["frames"])), "", ""],
     ]
     load = ", ".join(f"{x:.1f}" for x in os.getloadavg())
     title = f"UR5 robot view over the websocket: {n} updates of slider {r['joint']!r}, field on (load {load})"
-    return title, ["quantity", "measured", "target", "met"], rows
+    return title, ["quantity", *phases, "target", "met"], rows
 
 
 if __name__ == "__main__":
