@@ -98,8 +98,14 @@ def wait_value(page, uuid: str, ok, timeout: float = 60) -> float:
     raise AssertionError(f"slider {uuid}: value {value} after {timeout:.0f} s")
 
 
+ERROR_TOAST = re.compile(r"error|could not|cannot|failed|went wrong", re.I)
+
+
 def close_notifications(page) -> None:
-    """Close toasts (e.g. "Software WebGL rendering detected") so the screenshots show the scene."""
+    """Close toasts (e.g. "Software WebGL rendering detected") so the screenshots show the scene; a toast
+    reporting an error (a failed callback shows one) fails the test."""
+    titles = [t.strip() for t in page.locator(".mantine-Notification-title").all_inner_texts()]
+    assert not [t for t in titles if ERROR_TOAST.search(t)], f"the page shows error notifications: {titles}"
     for button in page.locator(".mantine-Notification-closeButton").all():
         button.click()
 
@@ -142,6 +148,7 @@ def test_robot_view_renders_and_follows_a_joint_slider(browser):
 
         after = wait_stable(page)
         timings["after the slider"] = round(time.monotonic() - t0, 1)
+        close_notifications(page)
         page.screenshot(path=str(SHOTS / "robot_ur5_moved.png"))
         change = changed_fraction(before, after)
         assert change > 0.002, (
