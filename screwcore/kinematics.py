@@ -136,7 +136,7 @@ def _columns(table: _Screws, P: np.ndarray, J: np.ndarray) -> None:
         p_x_Rw = (P[:, 0, :3, 3, None] * Y[:, 0, None, :3, 0]).reshape(n, 9) @ _EPS
         J[0, 3:] = (Y[:, 0, :3, 1] + p_x_Rw).T
         return
-    w0, w1, w2 = Jt[0], Jt[1], Jt[2]
+    w0, w1, w2 = Y[:, :, 0, 0], Y[:, :, 1, 0], Y[:, :, 2, 0]
     p0, p1, p2 = P[:, :, 0, 3], P[:, :, 1, 3], P[:, :, 2, 3]
     np.add(Y[:, :, 0, 1], p1 * w2 - p2 * w1, out=Jt[3])
     np.add(Y[:, :, 1, 1], p2 * w0 - p0 * w2, out=Jt[4])
