@@ -28,7 +28,7 @@ TARGETS = {
 }
 
 
-def best_seconds(fn, budget: float = 0.3, round_time: float = 0.0) -> float:
+def best_seconds(fn, budget: float = 0.6, round_time: float = 0.0) -> float:
     """Best CPU time of one call of fn over many short rounds (about `round_time` each, `budget` in all):
     short rounds are often not interrupted, and the best one is the cost of the code itself."""
     clock = time.process_time
