@@ -17,7 +17,8 @@ import numpy as np
 
 import screwcore as sc
 from screwcore import geometry
-from screwcore.robots import RobotFileError, example_robots, lint, reference_error, singularity_report
+from screwcore.robots import RobotFileError, example_robots, lint, reference_error
+from screwcore.robots.singularity import singularity_report_from_jacobian
 
 from ..page import register_page
 from ..panels import robot_readouts as text
@@ -38,7 +39,7 @@ class DebugState:
     J: np.ndarray  # (6, n) the drawn columns: J_s, or J_b in "body" mode
     omega: np.ndarray  # (n, 3) ω of each drawn column
     q: np.ndarray  # (n, 3) the labelled point on each drawn axis (in end-effector coordinates for J_b)
-    report: object  # singularity_report(robot, θ)
+    report: object  # singularity_report(robot, θ), from the J_s already computed
     T_ref: np.ndarray | None = None  # robot.reference_fk(θ)
     dp: float | None = None  # position error (m) of the POE end-effector against T_ref
     dr: float | None = None  # orientation error (rad)
@@ -274,7 +275,7 @@ class RobotDebugView(RobotView):
                 np.asarray(axes.direction).reshape(-1, 3)[turning],
                 q[turning],
             )
-        state = DebugState(J=J, omega=J[:3].T.copy(), q=q, report=singularity_report(self.robot, c.theta))
+        state = DebugState(J=J, omega=J[:3].T.copy(), q=q, report=singularity_report_from_jacobian(self.robot, c.J_s))
         if self.robot.reference_fk is not None:
             try:
                 state.T_ref = np.asarray(self.robot.reference_fk(c.theta), dtype=float).reshape(4, 4)

@@ -1,0 +1,65 @@
+"""singularity_report from a Jacobian already computed, with the dependent sets found in batches.
+
+Same definitions, tolerances and sentences as lint.singularity_report / lint.dependent_groups: a set of
+k columns of J (each scaled to unit length) is dependent when fewer than k of its singular values exceed
+tol; the groups are the minimal dependent sets, smallest first. Here the candidate sets of one size k are
+stacked and their singular values come from one batched SVD (np.linalg.svd over a stack runs the same
+LAPACK routine on each matrix, so the ranks are those of the one-at-a-time search).
+"""
+
+from __future__ import annotations
+
+from itertools import combinations
+
+import numpy as np
+
+from .lint import RANK_TOL, SingularityReport, _explanations, _rank, dependent_groups
+
+
+def dependent_groups_batched(J: np.ndarray, tol: float = RANK_TOL, max_joints: int = 12) -> list[list[int]]:
+    """lint.dependent_groups(J, tol, max_joints), one SVD call per subset size."""
+    J = np.asarray(J, dtype=np.float64)
+    if J.ndim != 2 or J.shape[0] != 6:
+        raise ValueError(f"J must have shape (6, n), got {J.shape}")
+    n = J.shape[1]
+    if n > max_joints:
+        return dependent_groups(J, tol, max_joints)
+    norms = np.linalg.norm(J, axis=0)
+    zero = [i for i in range(n) if norms[i] < tol]
+    Jn = J / np.where(norms < tol, 1.0, norms)
+    groups = [[i] for i in zero]
+    rank_all = _rank(Jn, tol)
+    live = [i for i in range(n) if i not in zero]
+    for k in range(2, min(n, rank_all + 1) + 1):
+        found = [set(g) for g in groups]  # a set of size k cannot contain another set of size k
+        subsets = [c for c in combinations(live, k) if not any(g <= set(c) for g in found)]
+        if not subsets:
+            continue
+        stack = np.moveaxis(Jn[:, np.array(subsets)], 0, 1)  # (m, 6, k)
+        ranks = (np.linalg.svd(stack, compute_uv=False) > tol).sum(axis=-1)
+        groups += [list(c) for c, r in zip(subsets, ranks) if r < k]
+    return groups
+
+
+def singularity_report_from_jacobian(robot, J, tol: float = RANK_TOL) -> SingularityReport:
+    """lint.singularity_report(robot, θ) given J = robot.jacobian(θ) (6, n): rank of J, the minimal
+    dependent groups of joint screws and the sentence saying why, without recomputing J. The group search
+    runs only when the rank test (one SVD of the unit-length columns) finds J rank-deficient."""
+    J = np.asarray(J, dtype=np.float64)
+    n = robot.dof
+    if J.shape != (6, n):
+        raise ValueError(f"J must have shape (6, {n}) for robot {robot.name!r}, got {J.shape}")
+    full = min(6, n)
+    norms = np.linalg.norm(J, axis=0)
+    Jn = J / np.where(norms < tol, 1.0, norms)
+    s = np.linalg.svd(J, compute_uv=False)
+    sigma_min = float(s[full - 1]) if full else 0.0
+    rank = _rank(Jn, tol)
+    if rank >= full:
+        msg = f"not singular (rank {rank}, σ_min = {sigma_min:.3g})"
+        return SingularityReport(False, rank, full, sigma_min, [], [], msg)
+    groups = dependent_groups_batched(J, tol)
+    dependent = sorted({i for g in groups for i in g})
+    reasons = "; ".join(_explanations(robot, J, groups)) or "dependent screws"
+    msg = f"singular (rank {rank} of {full}, σ_min = {sigma_min:.3g}): {reasons}"
+    return SingularityReport(True, rank, full, sigma_min, groups, dependent, msg)
