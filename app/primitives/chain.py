@@ -8,6 +8,7 @@ import numpy as np
 
 import screwcore as sc
 from screwcore import geometry
+from screwcore.robots.configuration import link_frames_at, tool_jacobian
 
 from . import style
 from .frame import FrameView
@@ -48,10 +49,10 @@ class ChainState:
 def chain_state(robot: sc.Robot, theta, body: bool = True) -> ChainState:
     """frames, fk_space, J_s, manipulability of J_s and of jacobian_tool; J_b and its axes when body=True."""
     theta = np.asarray(theta, dtype=float)
-    frames = robot.frames(theta)
+    frames = link_frames_at(robot, theta)
     T, J_s = robot.fk_jacobian(theta)
     J_b = sc.jacobian_body(robot.body_screws, theta) if body else None
-    tool = sc.manipulability(sc.jacobian_tool(robot.home, robot.screws, theta))
+    tool = sc.manipulability(tool_jacobian(J_s, T))  # = jacobian_tool(M, S, θ)
     return ChainState(
         theta=theta,
         frames=frames,

@@ -1,0 +1,66 @@
+"""link_frames_at and tool_jacobian: the same as Robot.frames and jacobian_tool, and the tool Jacobian's
+linear rows give the tool origin's velocity by central differences of fk."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+import screwcore as sc
+from screwcore.robots.configuration import link_frames_at, tool_jacobian
+
+ROBOTS = {name: sc.load_robot(name) for name in ("ur5", "panda", "planar_3r", "scara_cobra600")}
+
+
+def configuration(robot):
+    return st.lists(st.floats(-3.0, 3.0, allow_nan=False), min_size=robot.dof, max_size=robot.dof).map(np.array)
+
+
+@pytest.mark.parametrize("name", sorted(ROBOTS))
+@given(data=st.data())
+def test_link_frames_at_equals_robot_frames(name, data):
+    robot = ROBOTS[name]
+    theta = data.draw(configuration(robot))
+    frames = link_frames_at(robot, theta)
+    assert frames.shape == (robot.dof + 1, 4, 4)
+    assert np.allclose(frames, robot.frames(theta), atol=1e-12)
+    assert np.allclose(frames[-1], robot.fk(theta), atol=1e-12)
+
+
+@pytest.mark.parametrize("name", sorted(ROBOTS))
+@given(data=st.data())
+def test_tool_jacobian_equals_jacobian_tool_and_finite_differences(name, data):
+    robot = ROBOTS[name]
+    theta = data.draw(configuration(robot))
+    rates = data.draw(configuration(robot)) / 3.0
+    T, J_s = robot.fk_jacobian(theta)
+    J = tool_jacobian(J_s, T)
+    assert np.allclose(J, sc.jacobian_tool(robot.home, robot.screws, theta), atol=1e-12)
+    h = 1e-6
+    p_dot = (robot.fk(theta + h * rates)[:3, 3] - robot.fk(theta - h * rates)[:3, 3]) / (2 * h)
+    assert np.allclose(J[3:] @ rates, p_dot, atol=1e-6)
+    assert np.allclose(J[:3], J_s[:3])
+
+
+def test_zero_joint_robot_and_bad_shapes():
+    M = np.eye(4)
+    M[:3, 3] = (0.1, 0.2, 0.3)
+    fixed = sc.Robot(
+        name="fixed",
+        screws=np.zeros((0, 6)),
+        home=M,
+        joint_names=[],
+        joint_types=[],
+        limits=np.zeros((0, 2)),
+        link_frames=M[None],
+    )
+    assert np.array_equal(link_frames_at(fixed, np.zeros(0)), M[None])
+    robot = ROBOTS["ur5"]
+    with pytest.raises(ValueError, match="theta"):
+        link_frames_at(robot, np.zeros(5))
+    with pytest.raises(ValueError, match="one configuration"):
+        link_frames_at(robot, np.zeros((2, 6)))
+    with pytest.raises(ValueError, match="J_s"):
+        tool_jacobian(np.zeros((5, 6)), np.eye(4))
