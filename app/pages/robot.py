@@ -220,4 +220,4 @@ class RobotView(Page):
             lines.append(f"its pitch h = {style.pitch_text(float(state.axis.pitch))}")
         for w in self.robot.warnings[:3]:
             lines.append(f"⚠ {w}")
-        self.readout.content = "  \n".join(lines)
+        self.put(self.readout, "content", "  \n".join(lines))

@@ -308,9 +308,11 @@ class RobotDebugView(RobotView):
         super().show_readout(state)
         d: DebugState = state.debug
         c = state.chain
-        self.singular_readout.content = text.singularity_text(d.report, c.sigma_min, c.condition)
-        self.jacobian_readout.content = text.jacobian_table(
-            self.robot.joint_names, d.J, d.report.dependent, body=self.chain.mode == "body"
+        self.put(self.singular_readout, "content", text.singularity_text(d.report, c.sigma_min, c.condition))
+        self.put(
+            self.jacobian_readout,
+            "content",
+            text.jacobian_table(self.robot.joint_names, d.J, d.report.dependent, body=self.chain.mode == "body"),
         )
         if self.robot.reference_fk is None:
             note = (
@@ -320,4 +322,4 @@ class RobotDebugView(RobotView):
             )
         else:
             note = d.reference_problem
-        self.reference_readout.content = text.reference_text(self.robot.reference, d.dp, d.dr, note)
+        self.put(self.reference_readout, "content", text.reference_text(self.robot.reference, d.dp, d.dr, note))

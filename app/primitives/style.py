@@ -7,7 +7,6 @@ import math
 
 import numpy as np
 import trimesh
-import viser.transforms as vtf
 
 ROTATION = (40, 110, 230)  # pitch 0
 POSITIVE = (235, 130, 20)  # finite pitch > 0 (right-handed screw)
@@ -74,8 +73,22 @@ def speed_colors(speed: np.ndarray) -> np.ndarray:
 
 
 def wxyz(R: np.ndarray) -> np.ndarray:
-    """Quaternions (..., 4) of rotation matrices (..., 3, 3), as viser wants them."""
-    return vtf.SO3.from_matrix(np.asarray(R, dtype=float)).wxyz
+    """Quaternions (..., 4) of rotation matrices (..., 3, 3), as viser wants them: Day's four cases
+    ("Converting a Rotation Matrix to a Quaternion"), chosen as viser.transforms.SO3.from_matrix does."""
+    R = np.asarray(R, dtype=float)
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = R.reshape(-1, 9).T
+    t = np.array([1 + r00 - r11 - r22, 1 - r00 + r11 - r22, 1 - r00 - r11 + r22, 1 + r00 + r11 + r22])
+    q = np.array(  # (case, w x y z, matrix)
+        [
+            [r21 - r12, t[0], r10 + r01, r02 + r20],
+            [r02 - r20, r10 + r01, t[1], r21 + r12],
+            [r10 - r01, r02 + r20, r21 + r12, t[2]],
+            [t[3], r21 - r12, r02 - r20, r10 - r01],
+        ]
+    )
+    case = np.where(r22 < 0, np.where(r00 > r11, 0, 1), np.where(r00 < -r11, 2, 3))
+    k = np.arange(len(case))
+    return (q[case, :, k] * (0.5 / np.sqrt(t[case, k]))[:, None]).reshape(R.shape[:-2] + (4,))
 
 
 def unit_cylinder(sections: int = 20) -> trimesh.Trimesh:

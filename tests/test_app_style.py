@@ -1,0 +1,43 @@
+"""style.wxyz: quaternions of rotation matrices, checked against viser.transforms and by rebuilding R."""
+
+from __future__ import annotations
+
+import numpy as np
+import viser.transforms as vtf
+from hypothesis import given
+from hypothesis import strategies as st
+
+from app.primitives import style
+
+
+def matrix(q) -> np.ndarray:
+    """R of a unit quaternion (w, x, y, z), written out."""
+    w, x, y, z = q
+    return np.array(
+        [
+            [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+            [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+            [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
+        ]
+    )
+
+
+unit_quaternion = st.lists(st.floats(-1, 1), min_size=4, max_size=4).filter(lambda v: np.linalg.norm(v) > 1e-3)
+
+
+@given(st.lists(unit_quaternion, min_size=1, max_size=20))
+def test_wxyz_rebuilds_the_matrix_and_matches_viser(qs):
+    q = np.array(qs) / np.linalg.norm(qs, axis=1, keepdims=True)
+    R = np.array([matrix(v) for v in q])
+    got = style.wxyz(R)
+    assert got.shape == (len(q), 4)
+    assert np.allclose(np.linalg.norm(got, axis=1), 1.0)
+    assert np.allclose([matrix(v) for v in got], R, atol=1e-12)
+    assert np.allclose(got, vtf.SO3.from_matrix(R).wxyz, atol=1e-12)
+
+
+def test_wxyz_half_turns_identity_and_shapes():
+    for R in (np.eye(3), np.diag([1.0, -1, -1]), np.diag([-1.0, 1, -1]), np.diag([-1.0, -1, 1])):
+        q = style.wxyz(R)
+        assert q.shape == (4,) and np.allclose(matrix(q), R)
+    assert style.wxyz(np.tile(np.eye(3), (2, 3, 1, 1))).shape == (2, 3, 4)
