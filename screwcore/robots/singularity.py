@@ -2,9 +2,9 @@
 
 Same definitions, tolerances and sentences as lint.singularity_report / lint.dependent_groups: a set of
 k columns of J (each scaled to unit length) is dependent when fewer than k of its singular values exceed
-tol; the groups are the minimal dependent sets, smallest first. Here the candidate sets of one size k are
-stacked and their singular values come from one batched SVD (np.linalg.svd over a stack runs the same
-LAPACK routine on each matrix, so the ranks are those of the one-at-a-time search).
+tol; the groups are the minimal dependent sets, smallest first. Here every candidate set is zero-padded to
+the same width and all their singular values come from one batched SVD; the sets are then taken by size,
+skipping those that contain a group already found, as in the one-at-a-time search.
 """
 
 from __future__ import annotations
@@ -17,7 +17,7 @@ from .lint import RANK_TOL, SingularityReport, _explanations, _rank, dependent_g
 
 
 def dependent_groups_batched(J: np.ndarray, tol: float = RANK_TOL, max_joints: int = 12) -> list[list[int]]:
-    """lint.dependent_groups(J, tol, max_joints), one SVD call per subset size."""
+    """lint.dependent_groups(J, tol, max_joints), with one batched SVD for all candidate sets."""
     J = np.asarray(J, dtype=np.float64)
     if J.ndim != 2 or J.shape[0] != 6:
         raise ValueError(f"J must have shape (6, n), got {J.shape}")
@@ -30,14 +30,21 @@ def dependent_groups_batched(J: np.ndarray, tol: float = RANK_TOL, max_joints: i
     groups = [[i] for i in zero]
     rank_all = _rank(Jn, tol)
     live = [i for i in range(n) if i not in zero]
-    for k in range(2, min(n, rank_all + 1) + 1):
-        found = [set(g) for g in groups]  # a set of size k cannot contain another set of size k
-        subsets = [c for c in combinations(live, k) if not any(g <= set(c) for g in found)]
-        if not subsets:
-            continue
-        stack = np.moveaxis(Jn[:, np.array(subsets)], 0, 1)  # (m, 6, k)
-        ranks = (np.linalg.svd(stack, compute_uv=False) > tol).sum(axis=-1)
-        groups += [list(c) for c, r in zip(subsets, ranks) if r < k]
+    sizes = range(2, min(n, rank_all + 1) + 1)
+    subsets = [c for k in sizes for c in combinations(live, k)]
+    if not subsets:
+        return groups
+    # every candidate set as 6 × k_max columns, zero-padded (a zero column adds a zero singular value,
+    # which never counts towards the rank): the ranks of all of them from one batched SVD
+    k_max = max(len(c) for c in subsets)
+    padded = np.array([c + (n,) * (k_max - len(c)) for c in subsets])  # column n: zeros
+    stack = np.moveaxis(np.concatenate([Jn, np.zeros((6, 1))], axis=1)[:, padded], 0, 1)  # (sets, 6, k_max)
+    ranks = (np.linalg.svd(stack, compute_uv=False) > tol).sum(axis=-1).tolist()
+    found: list[set] = [set(g) for g in groups]
+    for c, r in zip(subsets, ranks):  # by size, then in combinations order, as lint.dependent_groups
+        if r < len(c) and not any(g <= set(c) for g in found):
+            groups.append(list(c))
+            found.append(set(c))
     return groups
 
 
