@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 import viser.transforms as vtf
 from hypothesis import given
 from hypothesis import strategies as st
@@ -41,3 +42,26 @@ def test_wxyz_half_turns_identity_and_shapes():
         q = style.wxyz(R)
         assert q.shape == (4,) and np.allclose(matrix(q), R)
     assert style.wxyz(np.tile(np.eye(3), (2, 3, 1, 1))).shape == (2, 3, 4)
+
+
+def test_assigner_poses_like_the_viser_setters():
+    """put(handle, "position"/"wxyz", v) stores v on the node as the setter would, and leaves it alone for a
+    change np.allclose calls equal (as the setter does)."""
+    import viser
+
+    server = viser.ViserServer(host="127.0.0.1", port=0, verbose=False)
+    try:
+        frame = server.scene.add_frame("/f")
+        put = style.Assigner()
+        put(frame, "position", np.array([1.0, 2.0, 3.0]))
+        put(frame, "wxyz", (0.0, 1.0, 0.0, 0.0))
+        assert np.allclose(frame.position, (1, 2, 3)) and np.allclose(frame.wxyz, (0, 1, 0, 0))
+        put(frame, "position", np.array([1.0, 2.0, 3.0 + 1e-9]))
+        assert frame.position[2] == 3.0
+        put(frame, "position", (1.0, 2.0, 3.5))
+        assert np.allclose(frame.position, (1, 2, 3.5))
+        frame.remove()
+        with pytest.raises(RuntimeError):  # a removed node: viser's own setter and its error
+            put(frame, "position", (0.0, 0.0, 0.0))
+    finally:
+        server.stop()

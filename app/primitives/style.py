@@ -7,6 +7,7 @@ import math
 
 import numpy as np
 import trimesh
+from viser import _messages as _viser_messages
 
 ROTATION = (40, 110, 230)  # pitch 0
 POSITIVE = (235, 130, 20)  # finite pitch > 0 (right-handed screw)
@@ -123,9 +124,38 @@ def atomic(scene):
     return interface.atomic() if hasattr(interface, "atomic") else contextlib.nullcontext()
 
 
+# viser's own messages for a scene node's pose (what its position / wxyz setters queue)
+_POSE_MESSAGES = {
+    "position": (_viser_messages.SetPositionMessage, 3),
+    "wxyz": (_viser_messages.SetOrientationMessage, 4),
+}
+
+
+def _set_pose(handle, name: str, value) -> bool:
+    """handle.position / handle.wxyz = value as viser's setter does it (store the value, queue the same
+    message through the node's scene, skip it when np.allclose(value, old value)), with that test written
+    out for 3 or 4 floats (np.allclose took about a third of the setter's time). False, and nothing done,
+    when the handle is not a live scene node of the shape this relies on (then the setter is used)."""
+    impl = getattr(handle, "_impl", None)
+    current = getattr(impl, name, None)
+    queue = getattr(getattr(impl, "api", None), "_queue_scene_message", None)
+    if not isinstance(current, np.ndarray) or queue is None or getattr(impl, "removed", True):
+        return False
+    make, size = _POSE_MESSAGES[name]
+    v = tuple(map(float, np.ravel(value)))
+    if len(v) != size or current.shape != (size,):
+        return False
+    if all(abs(a - b) <= 1e-8 + 1e-5 * abs(b) for a, b in zip(v, current.tolist())):
+        return True  # what the setter's np.allclose(value, current) skips
+    current[:] = v
+    queue(make(impl.name, v))
+    return True
+
+
 class Assigner:
     """put(handle, name, value): assign a handle property unless it equals the last value put there
-    (a bytes comparison, cheaper than viser's own check; viser sends nothing for unchanged values either)."""
+    (a bytes comparison, cheaper than viser's own check; viser sends nothing for unchanged values either).
+    A scene node's position and wxyz go through _set_pose."""
 
     def __init__(self):
         self._last: dict[tuple[int, str], object] = {}
@@ -135,5 +165,6 @@ class Assigner:
         key = (id(handle), name)
         if self._last.get(key) == token:
             return
-        setattr(handle, name, value)
+        if not (name in _POSE_MESSAGES and _set_pose(handle, name, value)):
+            setattr(handle, name, value)
         self._last[key] = token
