@@ -272,20 +272,7 @@ def _explanations(robot, J, groups) -> list[str]:
 
 def singularity_report(robot, theta, tol: float = RANK_TOL) -> SingularityReport:
     """Which joint screws are dependent at θ and why: rank of J_s(θ), minimal dependent groups, a sentence."""
+    from .singularity import singularity_report_from_jacobian
+
     theta = np.asarray(theta, dtype=np.float64).reshape(robot.dof)
-    J = robot.jacobian(theta)
-    n = robot.dof
-    full = min(6, n)
-    norms = np.linalg.norm(J, axis=0)
-    Jn = J / np.where(norms < tol, 1.0, norms)
-    s = np.linalg.svd(J, compute_uv=False)
-    sigma_min = float(s[full - 1]) if full else 0.0
-    rank = _rank(Jn, tol)
-    if rank >= full:
-        msg = f"not singular (rank {rank}, σ_min = {sigma_min:.3g})"
-        return SingularityReport(False, rank, full, sigma_min, [], [], msg)
-    groups = dependent_groups(J, tol)
-    dependent = sorted({i for g in groups for i in g})
-    reasons = "; ".join(_explanations(robot, J, groups)) or "dependent screws"
-    msg = f"singular (rank {rank} of {full}, σ_min = {sigma_min:.3g}): {reasons}"
-    return SingularityReport(True, rank, full, sigma_min, groups, dependent, msg)
+    return singularity_report_from_jacobian(robot, robot.jacobian(theta), tol)
