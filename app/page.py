@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import asyncio
 import functools
 import logging
 import threading
@@ -35,21 +34,15 @@ def notify_error(client: viser.ClientHandle, title: str, exc: BaseException | st
         log.exception("could not notify client %s", getattr(client, "client_id", "?"))
 
 
-def guarded(
-    client: viser.ClientHandle, fn=None, *, title: str = "Something went wrong", lock=None, inline: bool = False
-):
+def guarded(client: viser.ClientHandle, fn=None, *, title: str = "Something went wrong", lock=None):
     """Wrap a GUI callback so an exception is logged and shown to `client` as a notification.
 
     Usable as guarded(client, fn) or as a decorator @guarded(client). With `lock`, the call runs under it
     (callbacks then recompute from the current `.value`s, so a late thread cannot leave a stale picture).
     What the callback changes is sent as one atomic batch.
-
-    With `inline` (for short callbacks only, e.g. a redraw per slider move), the wrapper is an `async def`,
-    which viser runs on its event loop in arrival order instead of handing it to its thread pool. It never
-    blocks the loop on `lock`: if another thread holds it, the call is run in a worker thread and awaited.
     """
     if fn is None:
-        return lambda f: guarded(client, f, title=title, lock=lock, inline=inline)
+        return lambda f: guarded(client, f, title=title, lock=lock)
 
     @functools.wraps(fn)
     def wrapper(*args, **kwargs):
@@ -66,20 +59,7 @@ def guarded(
         finally:
             client.flush()  # send what the callback queued now, not at viser's next 1/60 s message window
 
-    if not inline:
-        return wrapper
-
-    @functools.wraps(fn)
-    async def inline_wrapper(*args, **kwargs):
-        if lock is None or lock.acquire(blocking=False):
-            try:
-                return wrapper(*args, **kwargs)  # re-entering the RLock just taken
-            finally:
-                if lock is not None:
-                    lock.release()
-        return await asyncio.get_running_loop().run_in_executor(None, functools.partial(wrapper, *args, **kwargs))
-
-    return inline_wrapper
+    return wrapper
 
 
 class Page:
@@ -117,32 +97,14 @@ class Page:
         """A scene-node name below this page's root."""
         return "/".join((self.root_name, *parts))
 
-    def guard(self, fn=None, *, title: str | None = None, inline: bool = False):
+    def guard(self, fn=None, *, title: str | None = None):
         """guarded() for this page's client, run under the page lock. Usable as a decorator."""
-        title = title or f"{self.title or self.key}: error"
-        return guarded(self.client, fn, title=title, lock=self.lock, inline=inline)
+        return guarded(self.client, fn, title=title or f"{self.title or self.key}: error", lock=self.lock)
 
-    def on(self, handle, fn, *, inline: bool = False):
-        """Register fn as the guarded, locked on_update / on_click callback of a GUI handle (`inline`: run
-        on viser's event loop, see guarded; only for callbacks that take a few milliseconds)."""
+    def on(self, handle, fn):
+        """Register fn as the guarded, locked on_update / on_click callback of a GUI handle."""
         register = handle.on_click if isinstance(handle, viser.GuiButtonHandle) else handle.on_update
-        if not inline:
-            register(self.guard(fn))
-            return handle
-        # viser calls every callback for both kinds of event: an assignment on the server (event.client is
-        # None; run now, in the assigning thread, as a plain callback is) and a move in the tab (on the loop).
-        now, on_loop = self.guard(fn), self.guard(fn, inline=True)
-
-        def assigned(event):
-            if event.client is None:
-                now(event)
-
-        async def moved(event):
-            if event.client is not None:
-                await on_loop(event)
-
-        register(assigned)
-        register(moved)
+        register(self.guard(fn))
         return handle
 
     def own(self, handle):

@@ -138,7 +138,7 @@ class RobotView(Page):
 
     def connect(self) -> None:
         for s in self.joint_sliders + self.rate_sliders:
-            self.on(s, lambda _: self.update(), inline=True)  # a redraw per slider move, on viser's event loop
+            self.on(s, lambda _: self.update())
         self.on(self.zero, lambda _: self.go_home())
         self.on(self.screw_frame, lambda _: self.chain.set_mode(self.screw_frame.value))
         for c in (self.show_screws, self.show_ellipsoid, self.show_twist_axis, self.show_field):
