@@ -11,6 +11,7 @@ from screwcore import geometry
 
 from . import style
 from .screw_axis import ScrewAxisView
+from .style import Layer
 
 
 class FieldData(NamedTuple):
@@ -25,7 +26,7 @@ class FieldData(NamedTuple):
     density: int
 
 
-class VelocityFieldView:
+class VelocityFieldView(Layer):
     """One batched arrow per point of an n×n×n grid (side 2·extent, n = density) centred on the twist's axis
     at the axis point nearest `near` and aligned with it, so the field's symmetry about the axis shows.
     Arrows are scaled so the fastest is 0.9 grid spacings long and coloured by speed; points where the
@@ -43,14 +44,6 @@ class VelocityFieldView:
         self.arrows = scene.add_arrows(f"{prefix}/arrows", np.zeros((n, 2, 3)), np.zeros((n, 3), dtype=np.uint8))
         self.axis = ScrewAxisView(scene, f"{prefix}/axis", length=4 * self.extent) if axis else None
         self.data: FieldData | None = None
-
-    @property
-    def visible(self) -> bool:
-        return self.root.visible
-
-    @visible.setter
-    def visible(self, value: bool) -> None:
-        self.root.visible = bool(value)
 
     @property
     def count(self) -> int:

@@ -6,11 +6,12 @@ import numpy as np
 
 from . import style
 from .frame import FrameView
+from .style import Layer
 
 GAP = (230, 30, 30)
 
 
-class ReferenceFrameView:
+class ReferenceFrameView(Layer):
     """Thin, longer axes at the reference pose T_ref, and a red segment from the POE end-effector origin
     to the reference origin (zero length, so invisible, when the two agree)."""
 
@@ -20,14 +21,6 @@ class ReferenceFrameView:
         self.frame.frame.axes_radius = axes_length / 60
         self.gap = scene.add_line_segments(f"{prefix}/gap", np.zeros((1, 2, 3)), np.array(GAP), thickness=3.0)
         self.put = style.Assigner()
-
-    @property
-    def visible(self) -> bool:
-        return self.root.visible
-
-    @visible.setter
-    def visible(self, value: bool) -> None:
-        self.root.visible = bool(value)
 
     def update(self, T_poe, T_ref) -> None:
         T_poe, T_ref = np.asarray(T_poe, dtype=float), np.asarray(T_ref, dtype=float)

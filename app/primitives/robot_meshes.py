@@ -8,9 +8,10 @@ import numpy as np
 import screwcore as sc
 
 from . import style
+from .style import Layer
 
 
-class RobotMeshesView:
+class RobotMeshesView(Layer):
     """Robot.meshes {frame index: [(trimesh, T_frame_mesh)]} drawn under one frame node per key:
     `prefix/link{i}` posed at frames(θ)[i], `prefix/base` (key -1) fixed at the space frame. Each mesh
     sits at its constant T_frame_mesh below its link's node."""
@@ -39,14 +40,6 @@ class RobotMeshesView:
     @staticmethod
     def node(key: int) -> str:
         return "base" if key < 0 else f"link{key}"
-
-    @property
-    def visible(self) -> bool:
-        return self.root.visible
-
-    @visible.setter
-    def visible(self, value: bool) -> None:
-        self.root.visible = bool(value)
 
     def update(self, frames) -> None:
         """frames (n + 1, 4, 4): Robot.frames(θ)."""

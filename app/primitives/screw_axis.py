@@ -9,9 +9,10 @@ import numpy as np
 from screwcore import ScrewAxis, geometry
 
 from . import style
+from .style import Layer
 
 
-class ScrewAxesView:
+class ScrewAxesView(Layer):
     """`count` screw axes: each the line through `point` along `direction` (length `length`), an arrow
     along its direction, and a label with pitch and magnitude,
     coloured by pitch class. The line and arrow are centred on the axis point nearest the anchor (default:
@@ -64,14 +65,6 @@ class ScrewAxesView:
         self.axes: ScrewAxis | None = None
         self.highlight: dict[int, tuple[int, int, int]] = {}  # axis index -> colour drawn instead of its pitch class
         self.put = style.Assigner()
-
-    @property
-    def visible(self) -> bool:
-        return self.root.visible
-
-    @visible.setter
-    def visible(self, value: bool) -> None:
-        self.root.visible = bool(value)
 
     def label_text(self, i: int, h: float, magnitude: float) -> str:
         kind = 1 if math.isinf(h) else 0

@@ -168,3 +168,17 @@ class Assigner:
         if not (name in _POSE_MESSAGES and _set_pose(handle, name, value)):
             setattr(handle, name, value)
         self._last[key] = token
+
+
+class Layer:
+    """A primitive whose nodes all hang below one frame, `self.root`: `visible` shows or hides them together."""
+
+    root: object
+
+    @property
+    def visible(self) -> bool:
+        return self.root.visible
+
+    @visible.setter
+    def visible(self, value: bool) -> None:
+        self.root.visible = bool(value)

@@ -7,6 +7,7 @@ import numpy as np
 import screwcore as sc
 
 from . import style
+from .style import Layer
 
 _TINY = 1e-12
 
@@ -35,7 +36,7 @@ class _Arrow:
             self.label.text = f"{self.text} = {style.vec(vector)} {unit}"
 
 
-class TwistView:
+class TwistView(Layer):
     """V = (ω, v): the ω arrow and the velocity arrow of the body point at `reference` (v itself when the
     reference is the origin), and the velocity v_P = v + ω × P of the body point P."""
 
@@ -47,14 +48,6 @@ class TwistView:
         self.v = _Arrow(scene, f"{prefix}/v", "v", style.VELOCITY, radius)
         self.v_point = _Arrow(scene, f"{prefix}/v_point", "v_P", style.POINT_VELOCITY, radius)
         self.point = scene.add_icosphere(f"{prefix}/point", radius=radius * 2.5, color=style.POINT_VELOCITY)
-
-    @property
-    def visible(self) -> bool:
-        return self.root.visible
-
-    @visible.setter
-    def visible(self, value: bool) -> None:
-        self.root.visible = bool(value)
 
     def update(self, V, reference=(0.0, 0.0, 0.0), body_point=None) -> None:
         V = np.asarray(V, dtype=float)

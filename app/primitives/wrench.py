@@ -10,11 +10,12 @@ from screwcore import geometry
 
 from . import style
 from .screw_axis import ScrewAxisView
+from .style import Layer
 
 _TINY = 1e-12
 
 
-class WrenchView:
+class WrenchView(Layer):
     """The force f as an arrow at its point of application on its line of action (a thin line through the
     point along f), the free couple c as a curved arrow about c at the same point, and the screw axis of
     the resulting wrench F = (m, f) (geometry.wrench_axis) with its pitch."""
@@ -57,14 +58,6 @@ class WrenchView:
         self.axis = ScrewAxisView(
             scene, f"{prefix}/axis", units=("N", "N·m", "m"), magnitude_names=("|f|", "|m|"), name="wrench axis"
         )
-
-    @property
-    def visible(self) -> bool:
-        return self.root.visible
-
-    @visible.setter
-    def visible(self, value: bool) -> None:
-        self.root.visible = bool(value)
 
     def compute(self, F, point, force, couple):
         f = np.asarray(force, dtype=float)
