@@ -13,6 +13,7 @@ import numpy as np
 from ._checks import as_array
 from .screws import ScrewAxis, screw_axis
 from .se3 import _compose, _exp_rp
+from .so3 import _cross
 
 
 def _unit(d: np.ndarray, name: str) -> np.ndarray:
@@ -29,7 +30,7 @@ def axis_frame(point, direction) -> np.ndarray:
     z = _unit(as_array(direction, "direction", (3,)), "direction")
     a = np.where((np.abs(z[..., :1]) < 0.9), np.array([1.0, 0.0, 0.0]), np.array([0.0, 1.0, 0.0]))
     x = _unit(a - np.sum(a * z, axis=-1, keepdims=True) * z, "direction")
-    y = np.cross(z, x)
+    y = _cross(z, x)
     R = np.stack([x, y, z], axis=-1)
     return _compose(R, p * np.ones_like(z))
 

@@ -9,6 +9,7 @@ import numpy as np
 
 from ._checks import as_array, as_transform
 from .se3 import _apply_adjoint
+from .so3 import _cross
 
 ZERO_TOL = 1e-12  # |ω| ≤ ZERO_TOL·|V| counts as ω = 0
 
@@ -54,7 +55,7 @@ def screw_axis(V) -> ScrewAxis:
     V = as_array(V, "V", (6,))
     w, v, nw, nv, translation = _split(V, "V")
     nw_safe = np.where(translation, 1.0, nw)
-    point = np.cross(w, v) / (nw_safe * nw_safe)[..., None]
+    point = _cross(w, v) / (nw_safe * nw_safe)[..., None]
     t = translation[..., None]
     return ScrewAxis(
         point=np.where(t, 0.0, point),
@@ -77,7 +78,7 @@ def twist_from_screw(point, direction, pitch, magnitude=1.0) -> np.ndarray:
         raise ValueError("direction must be a non-zero vector")
     s = d / n[..., None]
     inf = np.isinf(h)[..., None]
-    v = np.where(inf, s, -np.cross(s, q) + np.where(inf, 0.0, h[..., None]) * s)
+    v = np.where(inf, s, -_cross(s, q) + np.where(inf, 0.0, h[..., None]) * s)
     w, v = np.broadcast_arrays(np.where(inf, 0.0, s), v)
     return mag[..., None] * np.concatenate([w, v], axis=-1)
 
@@ -86,7 +87,7 @@ def point_velocity(V, points) -> np.ndarray:
     """v_p = v + ω × p: the velocity of the body point at p (space coordinates)."""
     V = as_array(V, "V", (6,))
     p = as_array(points, "points", (3,))
-    return V[..., 3:] + np.cross(V[..., :3], p)
+    return V[..., 3:] + _cross(V[..., :3], p)
 
 
 def wrench_from_force(force, point, couple=0.0) -> np.ndarray:
@@ -94,7 +95,7 @@ def wrench_from_force(force, point, couple=0.0) -> np.ndarray:
     f = as_array(force, "force", (3,))
     q = as_array(point, "point", (3,))
     c = as_array(np.broadcast_to(couple, np.shape(couple) or (3,)), "couple", (3,))
-    m = np.cross(q, f) + c
+    m = _cross(q, f) + c
     return np.concatenate([m, f * np.ones_like(m)], axis=-1)
 
 
@@ -119,7 +120,7 @@ def transform_wrench(T_ab, F_b) -> np.ndarray:
     R, p = T[..., :3, :3], T[..., :3, 3]
     Rm = np.einsum("...ij,...j->...i", R, F[..., :3])
     Rf = np.einsum("...ij,...j->...i", R, F[..., 3:])
-    return np.concatenate([Rm + np.cross(p, Rf), Rf], axis=-1)
+    return np.concatenate([Rm + _cross(p, Rf), Rf], axis=-1)
 
 
 def reciprocal_basis(screws, tol: float = 1e-9) -> np.ndarray:
