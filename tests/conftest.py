@@ -10,6 +10,9 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, settings
 
+from app.server import App
+from app.testing import open_tab, wait_for
+
 settings.register_profile(
     "screwlab", max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow], derandomize=False
 )
@@ -39,3 +42,20 @@ def ur5():
 @pytest.fixture
 def rng():
     return np.random.default_rng(12345)
+
+
+@pytest.fixture
+def app():
+    """A real App (ViserServer on a free port) opening the home screen."""
+    a = App(port=0, start="home")
+    yield a
+    a.stop()
+
+
+@pytest.fixture
+def browser_tab(app):
+    """(stand-in browser, its ClientHandle) connected to `app`, with its page built."""
+    browser, client = open_tab(app.server)
+    wait_for(lambda: app.page(client))
+    yield browser, client
+    browser.close()

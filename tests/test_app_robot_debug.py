@@ -17,7 +17,6 @@ import yaml
 import screwcore as sc
 from app.pages.robot_debug import DEPENDENT, LINT_ERROR
 from app.primitives import style
-from app.server import App
 from app.testing import open_tab, wait_for
 from tests.conftest import UR5_M, UR5_S
 
@@ -25,21 +24,6 @@ ROOT = Path(__file__).resolve().parents[1]
 ARM3 = ROOT / "tests" / "data" / "robots" / "arm_pkg" / "urdf" / "arm3.urdf"
 PANDA = ROOT / "assets" / "robots" / "panda.yaml"
 TOL = 1e-5  # scene arrays are float32
-
-
-@pytest.fixture
-def app():
-    a = App(port=0, start="home")
-    yield a
-    a.stop()
-
-
-@pytest.fixture
-def browser_tab(app):
-    browser, client = open_tab(app.server)
-    wait_for(lambda: app.page(client))
-    yield browser, client
-    browser.close()
 
 
 @pytest.fixture

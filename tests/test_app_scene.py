@@ -11,8 +11,7 @@ import pytest
 
 import screwcore as sc
 from app.primitives import style
-from app.server import App
-from app.testing import open_tab, wait_for
+from app.testing import wait_for
 from tests.conftest import UR5_M, UR5_S
 
 TOL = 1e-5  # scene arrays are float32
@@ -50,18 +49,8 @@ def line_distance(a, b, p) -> float:
 
 
 @pytest.fixture
-def app():
-    a = App(port=0, start="home")
-    yield a
-    a.stop()
-
-
-@pytest.fixture
-def tab(app):
-    browser, client = open_tab(app.server)
-    wait_for(lambda: app.page(client))
-    yield client
-    browser.close()
+def tab(browser_tab):
+    return browser_tab[1]
 
 
 def node(client, page, *parts):
