@@ -289,7 +289,8 @@ def _ik(fk_twist, T_target, theta0, eomg, ev, max_iterations, damping, max_step)
         if done.all() or it == max_iterations:
             break
         Jt = np.swapaxes(J, -1, -2)
-        A = Jt @ J + damping**2 * np.eye(theta.shape[-1])
+        lam2 = damping**2 * np.minimum(1.0, np.hypot(wn, vn))  # damping fades as the error does
+        A = Jt @ J + lam2[..., None, None] * np.eye(theta.shape[-1])
         step = np.linalg.solve(A, np.einsum("...ij,...j->...i", Jt, V)[..., None])[..., 0]
         norm = np.linalg.norm(step, axis=-1, keepdims=True)
         step = step * np.minimum(1.0, max_step / np.maximum(norm, 1e-300))
