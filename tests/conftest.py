@@ -6,6 +6,8 @@ independently of assets/robots/ur5.yaml.
 
 from __future__ import annotations
 
+import os
+
 import numpy as np
 import pytest
 from hypothesis import HealthCheck, settings
@@ -16,7 +18,9 @@ from app.testing import open_tab, wait_for
 settings.register_profile(
     "screwlab", max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow], derandomize=False
 )
-settings.load_profile("screwlab")
+# CI draws the same examples on every run (reproducible verdicts); local runs keep exploring new ones.
+settings.register_profile("ci", parent=settings.get_profile("screwlab"), derandomize=True)
+settings.load_profile("ci" if os.environ.get("CI") else "screwlab")
 
 W1, W2, L1, L2, H1, H2 = 0.109, 0.082, 0.425, 0.392, 0.089, 0.095
 UR5_M = np.array([[-1.0, 0, 0, L1 + L2], [0, 0, 1, W1 + W2], [0, 1, 0, H1 - H2], [0, 0, 0, 1]])
