@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import functools
 import math
+from typing import NamedTuple
 
 import numpy as np
 
@@ -27,12 +28,32 @@ def axis_frame(point, direction) -> np.ndarray:
     """T (..., 4, 4) with origin `point` and z along `direction`; x is the projection of the world x axis
     (of the world y axis when the direction is within ~26° of x), y = z × x. Identity for z through 0."""
     p = as_array(point, "point", (3,))
-    z = _unit(as_array(direction, "direction", (3,)), "direction")
+    d = as_array(direction, "direction", (3,))
+    if p.shape == d.shape == (3,):
+        return _axis_frame_one(p, *d.tolist())
+    z = _unit(d, "direction")
     a = np.where((np.abs(z[..., :1]) < 0.9), np.array([1.0, 0.0, 0.0]), np.array([0.0, 1.0, 0.0]))
     x = _unit(a - np.sum(a * z, axis=-1, keepdims=True) * z, "direction")
     y = _cross(z, x)
     R = np.stack([x, y, z], axis=-1)
     return _compose(R, p * np.ones_like(z))
+
+
+def _axis_frame_one(p: np.ndarray, z0: float, z1: float, z2: float) -> np.ndarray:
+    """axis_frame for one point and direction, in floats (the same construction)."""
+    nz = math.sqrt(z0 * z0 + z1 * z1 + z2 * z2)
+    if nz == 0:
+        raise ValueError("direction must be a non-zero vector")
+    z0, z1, z2 = z0 / nz, z1 / nz, z2 / nz
+    a0, a1 = (1.0, 0.0) if abs(z0) < 0.9 else (0.0, 1.0)
+    dot = a0 * z0 + a1 * z1
+    x0, x1, x2 = a0 - dot * z0, a1 - dot * z1, -dot * z2
+    nx = math.sqrt(x0 * x0 + x1 * x1 + x2 * x2)
+    x0, x1, x2 = x0 / nx, x1 / nx, x2 / nx
+    y0, y1, y2 = z1 * x2 - z2 * x1, z2 * x0 - z0 * x2, z0 * x1 - z1 * x0
+    T = np.array([[x0, y0, z0, 0.0], [x1, y1, z1, 0.0], [x2, y2, z2, 0.0], [0.0, 0.0, 0.0, 1.0]])
+    T[:3, 3] = p
+    return T
 
 
 def segment_frame(a, b) -> tuple[np.ndarray, np.ndarray]:
@@ -66,6 +87,33 @@ def axis_grid(point, direction, extent: float, n: int, n_axial: int | None = Non
         raise ValueError(f"extent must be a positive finite number, got {extent!r}")
     T = axis_frame(point, direction)
     return _local_grid(float(extent), int(n), int(n_axial)) @ T[:3, :3].T + T[:3, 3]
+
+
+class HelicalField(NamedTuple):
+    """The velocity field of one twist sampled on a grid around its axis (see helical_field)."""
+
+    axis: ScrewAxis
+    points: np.ndarray  # (m, 3)
+    velocities: np.ndarray  # (m, 3): v + ω × p
+    speed: np.ndarray  # (m,)
+
+
+def helical_field(V, near, extent: float, n: int) -> HelicalField:
+    """v_p = v + ω × p = v + [ω]p of one twist V (6,) at the points of axis_grid(c, ŝ, extent, n), c the
+    point of V's axis nearest `near` and ŝ its direction; points where the field vanishes (speed at most
+    1e-9 of the largest, i.e. on the axis of a pitch-0 twist) are left out."""
+    V = as_array(V, "V", (6,))
+    if V.shape != (6,):
+        raise ValueError(f"V must be one twist of shape (6,), got {V.shape}")
+    axis = screw_axis(V)
+    points = axis_grid(nearest_axis_point(axis.point, axis.direction, near), axis.direction, extent, n)
+    w0, w1, w2 = V[:3].tolist()
+    velocities = points @ np.array([[0.0, w2, -w1], [-w2, 0.0, w0], [w1, -w0, 0.0]]) + V[3:]  # p @ [ω]ᵀ
+    speed = np.sqrt(np.einsum("ij,ij->i", velocities, velocities))
+    moving = speed > 1e-9 * float(speed.max(initial=0.0))
+    if not moving.all():
+        points, velocities, speed = points[moving], velocities[moving], speed[moving]
+    return HelicalField(axis, points, velocities, speed)
 
 
 @functools.lru_cache(maxsize=16)

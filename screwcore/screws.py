@@ -32,9 +32,14 @@ def _scalar(x: np.ndarray):
     return float(x) if np.ndim(x) == 0 else x
 
 
+def _dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """a · b over the last axis (length 3), summed left to right (as _screw_axis_one does)."""
+    return a[..., 0] * b[..., 0] + a[..., 1] * b[..., 1] + a[..., 2] * b[..., 2]
+
+
 def _split(V: np.ndarray, name: str):
     w, v = V[..., :3], V[..., 3:]
-    nw, nv = np.linalg.norm(w, axis=-1), np.linalg.norm(v, axis=-1)
+    nw, nv = np.sqrt(_dot(w, w)), np.sqrt(_dot(v, v))
     translation = nw <= ZERO_TOL * np.hypot(nw, nv)
     if np.any(nw + nv == 0):
         raise ValueError(f"{name} is the zero twist: it has no axis or pitch")
@@ -45,7 +50,7 @@ def pitch(V):
     """h = ωᵀv / ωᵀω, or math.inf for ω = 0, v ≠ 0. Raises ValueError for V = 0."""
     V = as_array(V, "V", (6,))
     w, v, nw, _, translation = _split(V, "V")
-    h = np.einsum("...i,...i->...", w, v) / np.where(translation, 1.0, nw * nw)
+    h = _dot(w, v) / np.where(translation, 1.0, nw * nw)
     return _scalar(np.where(translation, math.inf, h))
 
 
@@ -53,6 +58,8 @@ def screw_axis(V) -> ScrewAxis:
     """Axis of V = (ω, v): point q = ω × v / |ω|², direction ω/|ω|, pitch h, magnitude |ω|;
     for ω = 0: direction v/|v|, pitch inf, magnitude |v|, point the origin."""
     V = as_array(V, "V", (6,))
+    if V.shape == (6,):
+        return _screw_axis_one(*V.tolist())
     w, v, nw, nv, translation = _split(V, "V")
     nw_safe = np.where(translation, 1.0, nw)
     point = _cross(w, v) / (nw_safe * nw_safe)[..., None]
@@ -60,9 +67,21 @@ def screw_axis(V) -> ScrewAxis:
     return ScrewAxis(
         point=np.where(t, 0.0, point),
         direction=np.where(t, v / np.where(nv == 0, 1.0, nv)[..., None], w / nw_safe[..., None]),
-        pitch=_scalar(np.where(translation, math.inf, np.einsum("...i,...i->...", w, v) / (nw_safe * nw_safe))),
+        pitch=_scalar(np.where(translation, math.inf, _dot(w, v) / (nw_safe * nw_safe))),
         magnitude=_scalar(np.where(translation, nv, nw)),
     )
+
+
+def _screw_axis_one(w0: float, w1: float, w2: float, v0: float, v1: float, v2: float) -> ScrewAxis:
+    """screw_axis of one twist, in floats (the same formulas, without the batch machinery)."""
+    nw, nv = math.sqrt(w0 * w0 + w1 * w1 + w2 * w2), math.sqrt(v0 * v0 + v1 * v1 + v2 * v2)
+    if nw + nv == 0:
+        raise ValueError("V is the zero twist: it has no axis or pitch")
+    if nw <= ZERO_TOL * math.hypot(nw, nv):
+        return ScrewAxis(np.zeros(3), np.array([v0 / nv, v1 / nv, v2 / nv]), math.inf, nv)
+    nw2 = nw * nw
+    point = np.array([(w1 * v2 - w2 * v1) / nw2, (w2 * v0 - w0 * v2) / nw2, (w0 * v1 - w1 * v0) / nw2])
+    return ScrewAxis(point, np.array([w0 / nw, w1 / nw, w2 / nw]), (w0 * v0 + w1 * v1 + w2 * v2) / nw2, nw)
 
 
 def twist_from_screw(point, direction, pitch, magnitude=1.0) -> np.ndarray:

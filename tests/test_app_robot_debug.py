@@ -19,6 +19,7 @@ from app.pages.robot_debug import DEPENDENT, LINT_ERROR
 from app.primitives import style
 from app.testing import open_tab, wait_for
 from tests.conftest import UR5_M, UR5_S
+from tests.scene_util import drawn_screws, quat_matrix, world_pose
 
 ROOT = Path(__file__).resolve().parents[1]
 ARM3 = ROOT / "tests" / "data" / "robots" / "arm_pkg" / "urdf" / "arm3.urdf"
@@ -66,12 +67,12 @@ def label_vector(label: str, key: str) -> np.ndarray:
 def check_axes(client, page, points, directions, names) -> None:
     """Each drawn joint line passes through points[i] along ±directions[i]; its label names the joint, and
     its ω and q: ω along the line, q on it."""
-    lines = np.asarray(node(client, page, "chain", "screws", "lines").points, dtype=float)
-    for i, (a, b) in enumerate(lines):
+    drawn = drawn_screws(client, page.chain)
+    for i, (a, b) in enumerate(drawn.lines):
         d = (b - a) / np.linalg.norm(b - a)
         assert line_distance(a, b, points[i]) < 1e-5
         assert abs(abs(d @ directions[i]) - 1) < 1e-6
-        label = node(client, page, "chain", "screws", f"label{i}").text
+        label = drawn.labels[i]
         assert label.startswith(names[i]) and "h = 0" in label
         omega, q = label_vector(label, "ω"), label_vector(label, "q")
         assert np.allclose(omega, directions[i], atol=1e-3)
@@ -130,17 +131,6 @@ def test_urdf_joint_axes_and_meshes_follow_yourdfpy(app, tab):
     assert node(tab, p, "meshes", "base", "mesh0").visible and not node(tab, p, "chain", "links").visible
 
 
-def quat_matrix(q) -> np.ndarray:
-    w, x, y, z = np.asarray(q, dtype=float)
-    return np.array(
-        [
-            [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-            [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-            [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
-        ]
-    )
-
-
 def test_dh_panda_joint_axes_are_the_z_axes_of_the_dh_frames(app, tab):
     p = app.open(tab, "robot", robot="panda")
     theta = set_theta(p, [0.3, -0.5, 0.4, -1.2, 0.7, 1.5, -0.6])
@@ -160,8 +150,9 @@ def test_body_labels_give_omega_in_the_end_effector_frame(app, tab):
     p.screw_frame.value = "body"
     T = sc.fk_space(UR5_M, UR5_S, theta)
     J = sc.jacobian_space(UR5_S, theta)
+    labels = drawn_screws(tab, p.chain).labels
     for i in range(6):
-        label = node(tab, p, "chain", "ee", "body_screws", f"label{i}").text
+        label = labels[i]
         assert "(body)" in label
         assert np.allclose(label_vector(label, "ω"), T[:3, :3].T @ J[:3, i], atol=1e-3)
     assert "J_b" in p.jacobian_readout.content
@@ -181,7 +172,7 @@ def test_reference_error_zero_for_a_urdf_and_large_for_an_edited_screw(app, brow
     dp, dr = readout_errors(p)
     assert dp < 1e-9 and dr < 1e-9 and "**match**" in p.reference_readout.content
     ref = node(tab, p, "reference", "frame")
-    assert np.allclose(ref.position, node(tab, p, "chain", "ee").position, atol=TOL)
+    assert np.allclose(ref.position, world_pose(tab, p.chain.ee.frame.name)[:3, 3], atol=TOL)
     # move the elbow's axis 5 cm: the POE end-effector leaves the yourdfpy one
     p.edit_joint.value = p.edit_joint.options[1]
     v = np.array(p.edit_v.value) + np.cross(np.array(p.edit_omega.value), [0.05, 0, 0])
@@ -224,16 +215,16 @@ def test_singular_ur5_wrist_highlights_the_dependent_joints(app, tab):
     # θ5 = 0: the axes of joints 2, 3, 4 and 6 are parallel (they all turn about the rotated y axis)
     J = sc.jacobian_space(UR5_S, theta)
     assert all(np.linalg.norm(np.cross(J[:3, 1], J[:3, k])) < 1e-12 for k in (2, 3, 5))
-    colors = np.asarray(node(tab, p, "chain", "screws", "lines").colors)[:, 0]
+    colors = drawn_screws(tab, p.chain).colors
     dependent = [i for i in range(6) if tuple(colors[i]) == DEPENDENT]
     assert dependent == [1, 2, 3, 5]
     assert tuple(colors[0]) == style.ROTATION and tuple(colors[4]) == style.ROTATION
     text = p.singular_readout.content
     assert "singular" in text and "parallel" in text and "2, 3, 4 and 6" in text
-    assert "dependent" in node(tab, p, "chain", "screws", "label5").text
+    assert "dependent" in drawn_screws(tab, p.chain).labels[5]
     assert float(re.search(r"σ_min\(J\)\*\* = (\S+)", text).group(1).replace("−", "-")) < 1e-9
     p.joint_sliders[4].value = 0.6
-    colors = np.asarray(node(tab, p, "chain", "screws", "lines").colors)[:, 0]
+    colors = drawn_screws(tab, p.chain).colors
     assert not any(tuple(c) == DEPENDENT for c in colors)
     assert "independent" in p.singular_readout.content
 
@@ -256,9 +247,10 @@ def test_lint_findings_listed_and_offending_joints_red(app, tab, tmp_path):
     assert "joint `crooked`" in text and "|ω| = 2" in text and "pitch" in text
     assert "joint `backwards`" in text and "inverted" in text
     assert "joint `base`" not in text
-    colors = np.asarray(node(tab, p, "chain", "screws", "lines").colors)[:, 0]
+    drawn = drawn_screws(tab, p.chain)
+    colors = drawn.colors
     assert tuple(colors[1]) == LINT_ERROR and tuple(colors[2]) == LINT_ERROR and tuple(colors[0]) != LINT_ERROR
-    assert "lint error" in node(tab, p, "chain", "screws", "label1").text
+    assert "lint error" in drawn.labels[1]
 
 
 # -- loading robots in the app ------------------------------------------------------------------------------

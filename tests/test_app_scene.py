@@ -13,6 +13,7 @@ import screwcore as sc
 from app.primitives import style
 from app.testing import wait_for
 from tests.conftest import UR5_M, UR5_S
+from tests.scene_util import drawn_screws, to_world, world_pose
 
 TOL = 1e-5  # scene arrays are float32
 
@@ -263,43 +264,35 @@ def test_ur5_end_effector_frame_and_joint_axes(app, tab, seed):
     ]
     theta = set_theta(p, np.random.default_rng(seed).uniform(-2.5, 2.5, 6))
     T = sc.fk_space(UR5_M, UR5_S, theta)
-    ee = node(tab, p, "chain", "ee")
-    assert np.allclose(ee.position, T[:3, 3], atol=TOL)
-    R = sc.exp_so3(np.zeros(3))
-    q = np.asarray(ee.wxyz, dtype=float)
-    w, x, y, z = q
-    R = np.array(
-        [
-            [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-            [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-            [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
-        ]
-    )
-    assert np.allclose(R, T[:3, :3], atol=1e-5)
-    lines = np.asarray(node(tab, p, "chain", "screws", "lines").points, dtype=float)
+    ee = world_pose(tab, p.chain.ee.frame.name)  # the end-effector frame as the browser composes it
+    assert np.allclose(ee[:3, 3], T[:3, 3], atol=TOL)
+    assert np.allclose(ee[:3, :3], T[:3, :3], atol=1e-5)
+    drawn = drawn_screws(tab, p.chain)
     J = sc.jacobian_space(UR5_S, theta)
     for i in range(6):
-        a, b = lines[i]
+        a, b = drawn.lines[i]
         d = (b - a) / np.linalg.norm(b - a)
         ax = sc.screw_axis(J[:, i])
         assert line_distance(a, b, ax.point) < 1e-5 and abs(abs(d @ ax.direction) - 1) < 1e-6
         q_i, w_i = ur5_joint_axis(theta, i)
         assert line_distance(a, b, q_i) < 1e-5 and abs(abs(d @ w_i) - 1) < 1e-6
-        assert "h = 0" in node(tab, p, "chain", "screws", f"label{i}").text
+        assert "h = 0" in drawn.labels[i]
 
 
-def test_body_screws_are_the_same_lines_in_the_tool_frame(app, tab):
+def test_body_mode_labels_the_same_lines_as_the_columns_of_J_b(app, tab):
     p = app.open(tab, "robot", robot="ur5")
     theta = set_theta(p, [0.3, -0.7, 1.1, 0.2, -0.4, 0.9])
-    space = np.asarray(node(tab, p, "chain", "screws", "lines").points, dtype=float)
+    space = drawn_screws(tab, p.chain)
     p.screw_frame.value = "body"
-    assert not node(tab, p, "chain", "screws").visible and node(tab, p, "chain", "ee", "body_screws").visible
-    body = np.asarray(node(tab, p, "chain", "ee", "body_screws", "lines").points, dtype=float)
+    body = drawn_screws(tab, p.chain)
+    assert np.allclose(body.lines, space.lines) and all(body.visible)
     T = sc.fk_space(UR5_M, UR5_S, theta)
-    world = body @ T[:3, :3].T + T[:3, 3]
+    J_b = sc.jacobian_body(sc.transform_twist(sc.inv_se3(UR5_M), UR5_S), theta)
     for i in range(6):
-        for end in world[i]:
-            assert line_distance(space[i, 0], space[i, 1], end) < 1e-5
+        assert "(body)" in body.labels[i] and "(body)" not in space.labels[i]
+        ax = sc.screw_axis(J_b[:, i])  # in end-effector coordinates
+        for point in (ax.point, ax.point + ax.direction):
+            assert line_distance(*body.lines[i], T[:3, :3] @ point + T[:3, 3]) < 1e-5
 
 
 def test_joint_slider_changes_exactly_the_dependent_nodes(app, tab):
@@ -308,17 +301,12 @@ def test_joint_slider_changes_exactly_the_dependent_nodes(app, tab):
     before = snapshot(tab)
     p.joint_sliders[2].value = 0.5  # the elbow: columns 4–6 of J_s move, columns 1–3 don't
     got = changed(before, snapshot(tab))
-    c = lambda *parts: p.name("chain", *parts)  # noqa: E731
+    c = p.chain
     expected = {
-        c("links"),
-        c("revolute"),
-        c("ee"),
-        c("ellipsoid"),
-        c("screws", "lines"),
-        c("screws", "arrows"),
-        c("screws", "label3"),
-        c("screws", "label4"),
-        c("screws", "label5"),
+        c.bodies[3].name,  # moved by the elbow's exp([S_3]θ_3): everything below it follows
+        c.links.name,  # links are drawn in space coordinates
+        c.ellipsoid.name,
+        *(v.labels[0].name for v in c.screw_views[3:]),  # S_4(θ)..S_6(θ) moved: their ω and q change
         p.name("twist_axis", "lines"),
         p.name("twist_axis", "arrows"),
         p.name("twist_axis", "label0"),
@@ -340,8 +328,8 @@ def test_planar_3r_singular_at_home_and_ellipsoid(app, tab):
     for i in range(3):
         r = tool - pts[i]
         Jv[:2, i] = [-r[1], r[0]]
-    ell = node(tab, p, "chain", "ellipsoid")
-    assert np.allclose(ell.position, [*tool, 0], atol=TOL)
+    ell = tab.scene.get_handle_by_name(p.chain.ellipsoid.name)
+    assert np.allclose(world_pose(tab, ell.name)[:3, 3], [*tool, 0], atol=TOL)
     radii = np.sort(np.asarray(ell.scale, dtype=float))[::-1] / p.chain.ellipsoid_scale
     sv = np.linalg.svd(Jv, compute_uv=False)
     assert np.allclose(radii[:2], sv[:2], atol=1e-4)
@@ -369,14 +357,17 @@ def test_prismatic_joint_robot(app, tab, tmp_path):
     )
     p = app.open(tab, "robot", robot=sc.load_robot(str(f)))
     assert p.joint_sliders[1].min == 0 and p.joint_sliders[1].max == 0.5
-    assert node(tab, p, "chain", "prismatic") is not None and node(tab, p, "chain", "revolute") is not None
+    kinds = [tab.scene.get_handle_by_name(m.name) for m in p.chain.joint_meshes]
+    assert [type(h).__name__ for h in kinds] == ["CylinderHandle", "BoxHandle"]  # revolute disc, prismatic box
     p.joint_sliders[1].value = 0.4
-    ee = node(tab, p, "chain", "ee")
-    assert np.allclose(ee.position, [1.4, 0, 0], atol=TOL)
-    assert "h = ∞" in node(tab, p, "chain", "screws", "label1").text
-    arrows = np.asarray(node(tab, p, "chain", "screws", "arrows").points, dtype=float)
-    d = arrows[1, 1] - arrows[1, 0]
+    assert np.allclose(world_pose(tab, p.chain.ee.frame.name)[:3, 3], [1.4, 0, 0], atol=TOL)
+    drawn = drawn_screws(tab, p.chain)
+    assert "h = ∞" in drawn.labels[1]
+    d = drawn.arrows[1, 1] - drawn.arrows[1, 0]
     assert np.allclose(d / np.linalg.norm(d), [1, 0, 0], atol=TOL)
+    # the box rides on the slide: it sits at the origin of the slide's link frame at θ
+    frame = p.robot.frames(p.theta)[1]
+    assert np.allclose(to_world(tab, kinds[1].name, np.zeros(3)), frame[:3, 3], atol=TOL)
 
 
 def test_robot_menu_opens_another_robot(app, tab):
@@ -385,7 +376,8 @@ def test_robot_menu_opens_another_robot(app, tab):
     p.robot_menu.value = "planar_3r"
     q = app.page(tab)
     assert q is not p and q.robot.dof == 3 and p.closed
-    assert tab.scene.get_handle_by_name(p.name("chain", "screws", "label5")) is None
+    gone = [v.labels[0].name for v in p.chain.screw_views[3:]]  # joints 4–6: the planar 3R has no such nodes
+    assert all(tab.scene.get_handle_by_name(name) is None for name in gone)
 
 
 def test_play_advances_theta_and_pause_stops_it(app, tab):

@@ -19,6 +19,7 @@ from app.page import PAGES, Page
 from app.server import App
 from app.testing import open_tab, wait_for
 from tests.conftest import UR5_M, UR5_S
+from tests.scene_util import world_pose
 from tests.test_app_scene import snapshot
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -101,8 +102,8 @@ def test_rapid_slider_updates_leave_the_latest_picture(make_app, monkeypatch):
     wait_for(lambda: len(calls) == len(values), timeout=30)
     theta = np.zeros(6)
     theta[1] = values[-1]
-    ee = c.scene.get_handle_by_name(p.name("chain", "ee"))
-    assert np.allclose(ee.position, sc.fk_space(UR5_M, UR5_S, theta)[:3, 3], atol=1e-5)
+    ee = world_pose(c, p.chain.ee.frame.name)
+    assert np.allclose(ee[:3, 3], sc.fk_space(UR5_M, UR5_S, theta)[:3, 3], atol=1e-5)
 
 
 class _Boom(Page):

@@ -288,14 +288,13 @@ class RobotDebugView(RobotView):
     def draw(self, state) -> None:
         d: DebugState = state.debug
         body = self.chain.mode == "body"
-        view = self.chain.body_screws if body else self.chain.space_screws
         dependent = set(d.report.dependent)
+        labels = []
         for i, name in enumerate(self.robot.joint_names):
             mark = " ⚠ lint error" if i in self.error_joints else (" ⚠ dependent" if i in dependent else "")
-            view.names[i] = text.screw_label(f"{name} (body)" if body else name, d.omega[i], d.q[i], mark)
-        highlight = {i: DEPENDENT for i in dependent} | {i: LINT_ERROR for i in self.error_joints}
-        self.chain.space_screws.highlight = highlight
-        self.chain.body_screws.highlight = highlight
+            labels.append(text.screw_label(f"{name} (body)" if body else name, d.omega[i], d.q[i], mark))
+        self.chain.set_labels(labels)
+        self.chain.set_highlight({i: DEPENDENT for i in dependent} | {i: LINT_ERROR for i in self.error_joints})
         super().draw(state)
         if self.meshes is not None:
             self.meshes.update(state.chain.frames)

@@ -3,16 +3,17 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
 import screwcore as sc
 from screwcore import geometry
-from screwcore.robots.configuration import link_frames_at, tool_jacobian
+from screwcore.robots.configuration import configuration, tool_jacobian
 
 from . import style
 from .frame import FrameView
-from .screw_axis import ScrewAxesView
+from .screw_axis import ScrewAxisView
 
 SINGULAR_TOL = 1e-6  # σ_min below this fraction of σ_max: the joint screws are dependent
 
@@ -22,49 +23,60 @@ class ChainState:
     """What screwcore computed for one θ (the readout shows these numbers)."""
 
     theta: np.ndarray
+    motions: np.ndarray  # (n, 4, 4) exp([S_i]θ_i)
     frames: np.ndarray  # (n + 1, 4, 4) link frames, the last the end-effector
     T: np.ndarray  # fk_space
     J_s: np.ndarray  # (6, n)
-    J_b: np.ndarray | None  # (6, n), computed when body=True
-    axes: sc.ScrewAxis  # screw_axis of the columns of J_s
-    body_axes: sc.ScrewAxis | None  # screw_axis of the columns of J_b (in end-effector coordinates)
-    screws: sc.Manipulability  # of J_s: σ_min, condition (joint-screw dependence)
-    tool: sc.Manipulability  # of jacobian_tool: the linear-velocity ellipsoid at the tool
-    ellipsoid: tuple[np.ndarray, np.ndarray]  # geometry.ellipsoid_pose(tool.linear_axes)
+    singular_values: np.ndarray  # of J_s, descending
+    ellipsoid: tuple[np.ndarray, np.ndarray]  # (R, radii) of the tool's linear-velocity ellipsoid
+    J_b: np.ndarray | None = None  # (6, n), computed when body=True
+
+    @cached_property
+    def axes(self) -> sc.ScrewAxis:
+        """screw_axis of the columns of J_s."""
+        return sc.screw_axis(self.J_s.T)
+
+    @cached_property
+    def body_axes(self) -> sc.ScrewAxis | None:
+        """screw_axis of the columns of J_b (in end-effector coordinates)."""
+        return None if self.J_b is None else sc.screw_axis(self.J_b.T)
+
+    @cached_property
+    def screws(self) -> sc.Manipulability:
+        """manipulability(J_s): joint-screw dependence."""
+        return sc.manipulability(self.J_s)
+
+    @cached_property
+    def tool(self) -> sc.Manipulability:
+        """manipulability of jacobian_tool: the velocity ellipsoids at the tool."""
+        return sc.manipulability(tool_jacobian(self.J_s, self.T))
 
     @property
     def sigma_min(self) -> float:
-        return float(self.screws.singular_values[-1])
+        return float(self.singular_values[-1]) if len(self.singular_values) else 0.0
 
     @property
     def condition(self) -> float:
-        return float(self.screws.condition)
+        """σ_max/σ_min, inf where manipulability() counts J_s as singular."""
+        sv = self.singular_values
+        if not len(sv):
+            return float("inf")
+        if sv[-1] <= max(self.J_s.shape) * np.finfo(np.float64).eps * sv[0]:
+            return float("inf")
+        return float(sv[0] / sv[-1])
 
     @property
     def singular(self) -> bool:
-        sv = self.screws.singular_values
-        return bool(sv[-1] <= SINGULAR_TOL * max(float(sv[0]), 1.0))
+        sv = self.singular_values
+        return not len(sv) or bool(sv[-1] <= SINGULAR_TOL * max(float(sv[0]), 1.0))
 
 
 def chain_state(robot: sc.Robot, theta, body: bool = True) -> ChainState:
-    """frames, fk_space, J_s, manipulability of J_s and of jacobian_tool; J_b and its axes when body=True."""
+    """screwcore.robots.configuration(robot, θ); J_b too when body=True."""
     theta = np.asarray(theta, dtype=float)
-    frames = link_frames_at(robot, theta)
-    T, J_s = robot.fk_jacobian(theta)
-    J_b = sc.jacobian_body(robot.body_screws, theta) if body else None
-    tool = sc.manipulability(tool_jacobian(J_s, T))  # = jacobian_tool(M, S, θ)
-    return ChainState(
-        theta=theta,
-        frames=frames,
-        T=T,
-        J_s=J_s,
-        J_b=J_b,
-        axes=sc.screw_axis(J_s.T),
-        body_axes=sc.screw_axis(J_b.T) if body else None,
-        screws=sc.manipulability(J_s),
-        tool=tool,
-        ellipsoid=geometry.ellipsoid_pose(tool.linear_axes),
-    )
+    c = configuration(robot, theta)
+    J_b = sc.jacobian_body(robot.body_screws, theta) if body and robot.dof else None
+    return ChainState(theta, c.motions, c.frames, c.T, c.J_s, c.singular_values, c.ellipsoid, J_b)
 
 
 def robot_size(robot: sc.Robot) -> float:
@@ -73,10 +85,14 @@ def robot_size(robot: sc.Robot) -> float:
 
 
 class ChainView:
-    """Links as batched cylinders between consecutive joint points (origin, link frames, tool); revolute
-    joints as discs and prismatic joints as boxes along their current axes; each joint's current screw
-    S_i(θ) (column i of J_s) as a screw axis — or, in "body" mode, the columns of J_b drawn in the
-    end-effector frame (the same lines); the end-effector frame; the tool's linear-velocity ellipsoid."""
+    """A serial chain drawn as a tree of frames: node `bodies[k]` is the body moved by joints 1..k, posed
+    relative to `bodies[k-1]` by exp([S_k]θ_k) (so its pose is exp([S_1]θ_1)⋯exp([S_k]θ_k), and moving
+    joint k re-poses that one node). Joint k's disc (revolute) or box (prismatic), and its current screw
+    S_k(θ) (column k of J_s) as a screw axis with its label, hang below `bodies[k]` at their home
+    geometry, since exp([S_k]θ_k) leaves the axis of S_k in place. The end-effector frame hangs below the
+    last body at M, the tool's linear-velocity ellipsoid below it. Links are batched cylinders between
+    consecutive link-frame origins, in space coordinates. "body" mode labels the same lines as the
+    columns of J_b (the joint screws in end-effector coordinates)."""
 
     def __init__(self, scene, prefix: str, robot: sc.Robot, *, screws: str = "space", ellipsoid_scale: float = 0.3):
         self.scene = scene
@@ -88,85 +104,105 @@ class ChainView:
         self.radius = 0.025 * size
         self.root = scene.add_frame(prefix, show_axes=False)
         cyl = style.unit_cylinder()
-        box = style.unit_box()
-        ident = np.tile([1.0, 0, 0, 0], (n + 1, 1))
         self.links = scene.add_batched_meshes_simple(
             f"{prefix}/links",
             cyl.vertices,
             cyl.faces,
-            ident,
+            np.tile([1.0, 0, 0, 0], (n + 1, 1)),
             np.zeros((n + 1, 3)),
             batched_scales=np.zeros((n + 1, 3)),
             batched_colors=np.array(style.LINK),
             lod="off",
         )
-        self.revolute = [i for i, t in enumerate(robot.joint_types) if t != "prismatic"]
-        self.prismatic = [i for i, t in enumerate(robot.joint_types) if t == "prismatic"]
-        self.joints = {}
-        for kind, idx, mesh, color, dims in (
-            ("revolute", self.revolute, cyl, style.REVOLUTE, (1.8, 1.8, 4.0)),
-            ("prismatic", self.prismatic, box, style.PRISMATIC, (3.0, 3.0, 6.0)),
-        ):
-            if idx:
-                self.joints[kind] = scene.add_batched_meshes_simple(
-                    f"{prefix}/{kind}",
-                    mesh.vertices,
-                    mesh.faces,
-                    ident[: len(idx)],
-                    np.zeros((len(idx), 3)),
-                    batched_scales=np.tile(np.array(dims) * self.radius, (len(idx), 1)),
-                    batched_colors=np.array(color),
-                    lod="off",
-                )
         self.base = scene.add_box(
             f"{prefix}/base",
             color=style.LINK,
             dimensions=(6 * self.radius, 6 * self.radius, 2 * self.radius),
             position=(0, 0, -self.radius),
         )
-        axis_length = 0.6 * size
-        names = list(robot.joint_names)
-        self.space_screws = ScrewAxesView(
-            scene,
-            f"{prefix}/screws",
-            n,
-            names=names,
-            length=axis_length,
-            arrow_length=0.25 * size,
-            thickness=0.3 * self.radius,
-            show_magnitude=False,
-        )
-        self.ee = FrameView(scene, f"{prefix}/ee", "end-effector", axes_length=0.2 * size)
-        self.body_screws = ScrewAxesView(
-            scene,
-            f"{prefix}/ee/body_screws",
-            n,
-            names=[f"{s} (body)" for s in names],
-            length=axis_length,
-            arrow_length=0.25 * size,
-            thickness=0.3 * self.radius,
-            show_magnitude=False,
-            visible=False,
-        )
+        self.bodies = [self.root]
+        for k in range(n):
+            self.bodies.append(scene.add_frame(f"{self.bodies[-1].name}/b{k + 1}", show_axes=False))
+        home_axes = sc.screw_axis(robot.screws) if n else None
+        anchors = robot.link_frames[:n, :3, 3]
+        self.joint_meshes = []
+        self.screw_views: list[ScrewAxisView] = []
+        self.names = list(robot.joint_names)
+        for k in range(n):
+            body = self.bodies[k + 1].name
+            axis = sc.ScrewAxis(*(np.asarray(a)[k] for a in home_axes))
+            T = geometry.axis_frame(anchors[k], axis.direction)
+            prismatic = robot.joint_types[k] == "prismatic"
+            self.joint_meshes.append(
+                scene.add_box(
+                    f"{body}/joint",
+                    color=style.PRISMATIC,
+                    dimensions=tuple(np.array((3.0, 3.0, 6.0)) * self.radius),
+                    position=T[:3, 3],
+                    wxyz=style.wxyz(T[:3, :3]),
+                )
+                if prismatic
+                else scene.add_cylinder(
+                    f"{body}/joint",
+                    radius=1.8 * self.radius,
+                    height=4.0 * self.radius,
+                    color=style.REVOLUTE,
+                    position=T[:3, 3],
+                    wxyz=style.wxyz(T[:3, :3]),
+                )
+            )
+            view = ScrewAxisView(
+                scene,
+                f"{body}/screw",
+                name=self.names[k],
+                length=0.6 * size,
+                arrow_length=0.25 * size,
+                thickness=0.3 * self.radius,
+                show_magnitude=False,
+            )
+            view.update(axis, anchor=anchors[k])
+            self.screw_views.append(view)
+        self.ee = FrameView(scene, f"{self.bodies[-1].name}/ee", "end-effector", axes_length=0.2 * size)
+        self.ee.update(robot.home)
         self.ellipsoid = scene.add_icosphere(
-            f"{prefix}/ellipsoid", radius=1.0, color=style.ELLIPSOID, opacity=0.35, subdivisions=3, cast_shadow=False
+            f"{self.ee.frame.name}/ellipsoid",
+            radius=1.0,
+            color=style.ELLIPSOID,
+            opacity=0.35,
+            subdivisions=3,
+            cast_shadow=False,
         )
         self.mode = "space"
         self.state: ChainState | None = None
+        self.highlight: dict[int, tuple[int, int, int]] = {}
         self.put = style.Assigner()
         self.set_mode(screws)
 
     def set_mode(self, mode: str) -> None:
-        """ "space": draw S_i(θ) = columns of J_s in the world; "body": columns of J_b in the tool frame."""
+        """ "space": label the joint screws as S_i(θ) = columns of J_s; "body": as columns of J_b."""
         if mode not in ("space", "body"):
             raise ValueError(f"mode must be 'space' or 'body', got {mode!r}")
         self.mode = mode
-        self.space_screws.visible = mode == "space"
-        self.body_screws.visible = mode == "body"
-        if self.state is not None:
-            if mode == "body" and self.state.J_b is None:
-                self.state = chain_state(self.robot, self.state.theta)
-            self._draw_screws(self.state)
+        suffix = " (body)" if mode == "body" else ""
+        self.set_labels([f"{name}{suffix}" for name in self.names])
+
+    def set_labels(self, names: list[str]) -> None:
+        """The text before 'h = …' in each joint screw's label."""
+        for view, name in zip(self.screw_views, names):
+            if view.names[0] != name:
+                view.names[0] = name
+                view.refresh()
+
+    def set_highlight(self, highlight: dict[int, tuple[int, int, int]]) -> None:
+        """Colours drawn instead of the pitch class for some joint screws (joint index -> RGB)."""
+        if highlight == self.highlight:
+            return
+        for k, view in enumerate(self.screw_views):
+            colour = highlight.get(k)
+            if view.highlight.get(0) != colour:
+                view.highlight = {} if colour is None else {0: colour}
+                view.refresh()
+        self.highlight = dict(highlight)
 
     @property
     def ellipsoid_visible(self) -> bool:
@@ -178,12 +214,12 @@ class ChainView:
 
     @property
     def screws_visible(self) -> bool:
-        return self.space_screws.root.visible or self.body_screws.root.visible
+        return any(v.visible for v in self.screw_views)
 
     @screws_visible.setter
     def screws_visible(self, value: bool) -> None:
-        self.space_screws.visible = bool(value) and self.mode == "space"
-        self.body_screws.visible = bool(value) and self.mode == "body"
+        for view in self.screw_views:
+            view.visible = bool(value)
 
     def update(self, theta) -> ChainState:
         state = chain_state(self.robot, theta, body=self.mode == "body")
@@ -194,33 +230,20 @@ class ChainView:
         points = np.concatenate([np.zeros((1, 3)), s.frames[:, :3, 3]], axis=0)
         T_links, lengths = geometry.segment_frame(points[:-1], points[1:])
         r = np.where(lengths > 1e-9, self.radius, 0.0)  # a zero-length link is not drawn
-        T_joints = geometry.axis_frame(s.frames[:-1, :3, 3], s.axes.direction)
         R_ell, radii = s.ellipsoid
-        # one quaternion conversion for every rotation drawn: links, joints, ellipsoid
-        q = style.wxyz(np.concatenate([T_links[:, :3, :3], T_joints[:, :3, :3], R_ell[None]], axis=0))
-        n1 = len(T_links)
-        q_links, q_joints, q_ell = q[:n1], q[n1:-1], q[-1]
+        R_local = s.T[:3, :3].T @ R_ell  # the ellipsoid hangs below the end-effector frame
+        # one quaternion conversion for every rotation drawn: joint motions, links, ellipsoid
+        n = len(s.motions)
+        q = style.wxyz(np.concatenate([s.motions[:, :3, :3], T_links[:, :3, :3], R_local[None]], axis=0))
         put = self.put
-        with style.atomic(self.scene):
-            put(self.links, "batched_positions", T_links[:, :3, 3])
-            put(self.links, "batched_wxyzs", q_links)
-            put(self.links, "batched_scales", np.stack([r, r, lengths], axis=-1))
-            for kind, idx in (("revolute", self.revolute), ("prismatic", self.prismatic)):
-                if idx:
-                    put(self.joints[kind], "batched_positions", T_joints[idx, :3, 3])
-                    put(self.joints[kind], "batched_wxyzs", q_joints[idx])
-        self.ee.update(s.T)
-        put(self.ellipsoid, "position", s.T[:3, 3])
-        put(self.ellipsoid, "wxyz", q_ell)
-        put(self.ellipsoid, "scale", tuple(float(x) for x in np.maximum(radii * self.ellipsoid_scale, 1e-4)))
-        self._draw_screws(s)
+        for k in range(n):
+            put.props(self.bodies[k + 1], position=s.motions[k, :3, 3], wxyz=q[k])
+        put.props(
+            self.links,
+            batched_positions=T_links[:, :3, 3],
+            batched_wxyzs=q[n:-1],
+            batched_scales=np.stack([r, r, lengths], axis=-1),
+        )
+        scale = tuple(float(x) for x in np.maximum(radii * self.ellipsoid_scale, 1e-4))
+        put.props(self.ellipsoid, wxyz=q[-1], scale=scale)
         self.state = s
-
-    def _draw_screws(self, s: ChainState) -> None:
-        joints = s.frames[:-1, :3, 3]
-        if self.mode == "space":
-            self.space_screws.update(s.axes, anchors=joints)
-        else:
-            # joint points in end-effector coordinates: the anchors of the body-frame screws
-            local = geometry.to_frame(s.T, joints)
-            self.body_screws.update(s.body_axes, anchors=local)

@@ -44,6 +44,7 @@ class VelocityFieldView(Layer):
         self.arrows = scene.add_arrows(f"{prefix}/arrows", np.zeros((n, 2, 3)), np.zeros((n, 3), dtype=np.uint8))
         self.axis = ScrewAxisView(scene, f"{prefix}/axis", length=4 * self.extent) if axis else None
         self.data: FieldData | None = None
+        self.put = style.Assigner()
 
     @property
     def count(self) -> int:
@@ -54,16 +55,9 @@ class VelocityFieldView(Layer):
         """Everything draw() needs, without touching the scene (raises ValueError on bad input)."""
         extent = self.extent if extent is None else float(extent)
         density = self.density if density is None else int(density)
-        axis = sc.screw_axis(V)
-        centre = geometry.nearest_axis_point(axis.point, axis.direction, near)
-        grid = geometry.axis_grid(centre, axis.direction, extent, density)
-        vel = sc.point_velocity(V, grid)
-        speed = np.linalg.norm(vel, axis=-1)
-        top = float(speed.max(initial=0.0))
-        moving = speed > 1e-9 * top
-        if not moving.all():
-            grid, vel, speed = grid[moving], vel[moving], speed[moving]
-        return FieldData(axis, grid, vel, speed, top, extent, density)
+        f = geometry.helical_field(V, near, extent, density)
+        top = float(f.speed.max(initial=0.0))
+        return FieldData(f.axis, f.points, f.velocities, f.speed, top, extent, density)
 
     def draw(self, d: FieldData) -> None:
         spacing = 2 * d.extent / max(d.density - 1, 1)
@@ -74,8 +68,7 @@ class VelocityFieldView(Layer):
                 self.arrows.shaft_radius = 0.025 * spacing
                 self.arrows.head_radius = 0.08 * spacing
                 self.arrows.head_length = 0.25 * spacing
-            self.arrows.points = points
-            self.arrows.colors = style.speed_colors(d.speed)
+            self.put.props(self.arrows, points=points, colors=style.speed_colors(d.speed))
         self.extent, self.density, self.data = d.extent, d.density, d
         if self.axis is not None:
             self.axis.update(d.axis)

@@ -92,17 +92,28 @@ class ScrewAxesView(Layer):
         lines[translation] = anchor[translation, None, :]  # no line for a pure translation
         start = np.where(translation[:, None], anchor, centre)
         arrows = np.stack([start, start + direction * self.arrow_length], axis=1)
-        colors = np.array([self.highlight.get(i, style.pitch_color(h)) for i, h in enumerate(pitch)], dtype=np.uint8)
         label_at = np.where(translation[:, None], arrows[:, 1], centre + half)
-        put = self.put
-        put(self.lines, "points", lines)
-        put(self.lines, "colors", np.repeat(colors[:, None, :], 2, axis=1))
-        put(self.arrows, "points", arrows)
-        put(self.arrows, "colors", colors)
+        self.axes, self._pitch, self._magnitude = axes, pitch.tolist(), magnitude.tolist()
+        colors = self._colors()
+        self.put.props(self.lines, points=lines, colors=np.repeat(colors[:, None, :], 2, axis=1))
+        self.put.props(self.arrows, points=arrows, colors=colors)
         for i, label in enumerate(self.labels):
-            put(label, "position", label_at[i])
-            put(label, "text", self.label_text(i, float(pitch[i]), float(magnitude[i])))
-        self.axes = axes
+            self.put.props(label, position=label_at[i], text=self.label_text(i, self._pitch[i], self._magnitude[i]))
+
+    def _colors(self) -> np.ndarray:
+        return np.array(
+            [self.highlight.get(i, style.pitch_color(h)) for i, h in enumerate(self._pitch)], dtype=np.uint8
+        )
+
+    def refresh(self) -> None:
+        """Redraw the labels and colours from the last axes drawn (after `names` or `highlight` changed)."""
+        if self.axes is None:
+            return
+        colors = self._colors()
+        self.put.props(self.lines, colors=np.repeat(colors[:, None, :], 2, axis=1))
+        self.put.props(self.arrows, colors=colors)
+        for i, label in enumerate(self.labels):
+            self.put(label, "text", self.label_text(i, self._pitch[i], self._magnitude[i]))
 
 
 class ScrewAxisView(ScrewAxesView):

@@ -8,6 +8,8 @@ import math
 import numpy as np
 import trimesh
 from viser import _messages as _viser_messages
+from viser._assignable_props_api import AssignablePropsBase, colors_to_uint8
+from viser._scene_handles import SceneNodeHandle
 
 ROTATION = (40, 110, 230)  # pitch 0
 POSITIVE = (235, 130, 20)  # finite pitch > 0 (right-handed screw)
@@ -62,15 +64,22 @@ def vec(v) -> str:
     return "(" + ", ".join(num(float(x)) for x in np.ravel(v)) + ")"
 
 
+_SPEED_LUT = None
+
+
 def speed_colors(speed: np.ndarray) -> np.ndarray:
-    """(N, 3) uint8 colours for speeds, scaled to the largest one."""
+    """(N, 3) uint8 colours for speeds, scaled to the largest one: the colour map sampled at 1024 equal
+    steps (exact at its stops), looked up."""
+    global _SPEED_LUT
+    if _SPEED_LUT is None:
+        x = np.linspace(0.0, len(_STOPS) - 1, 1025)
+        i = np.minimum(np.floor(x).astype(int), len(_STOPS) - 2)
+        f = (x - i)[:, None]
+        _SPEED_LUT = np.round(_STOPS[i] * (1 - f) + _STOPS[i + 1] * f).astype(np.uint8)
     speed = np.asarray(speed, dtype=float)
     top = float(speed.max(initial=0.0))
-    t = speed / top if top > 0 else np.zeros_like(speed)
-    x = t * (len(_STOPS) - 1)
-    i = np.clip(np.floor(x).astype(int), 0, len(_STOPS) - 2)
-    f = (x - i)[:, None]
-    return np.round(_STOPS[i] * (1 - f) + _STOPS[i + 1] * f).astype(np.uint8)
+    k = 1024.0 / top if top > 0 else 0.0
+    return _SPEED_LUT[np.clip(np.rint(speed * k), 0, 1024).astype(np.intp)]
 
 
 def wxyz(R: np.ndarray) -> np.ndarray:
@@ -129,6 +138,16 @@ _POSE_MESSAGES = {
     "position": (_viser_messages.SetPositionMessage, 3),
     "wxyz": (_viser_messages.SetOrientationMessage, 4),
 }
+_PLAIN_TYPES = (str, bool, float, int)
+
+
+def _live_node(handle):
+    """The state of a live viser scene node handle whose queueing this module knows, else None."""
+    impl = getattr(handle, "_impl", None)
+    queue = getattr(getattr(impl, "api", None), "_queue_scene_message", None)
+    if queue is None or getattr(impl, "removed", True) or not isinstance(handle, SceneNodeHandle):
+        return None
+    return impl
 
 
 def _set_pose(handle, name: str, value) -> bool:
@@ -136,10 +155,9 @@ def _set_pose(handle, name: str, value) -> bool:
     message through the node's scene, skip it when np.allclose(value, old value)), with that test written
     out for 3 or 4 floats (np.allclose took about a third of the setter's time). False, and nothing done,
     when the handle is not a live scene node of the shape this relies on (then the setter is used)."""
-    impl = getattr(handle, "_impl", None)
+    impl = _live_node(handle)
     current = getattr(impl, name, None)
-    queue = getattr(getattr(impl, "api", None), "_queue_scene_message", None)
-    if not isinstance(current, np.ndarray) or queue is None or getattr(impl, "removed", True):
+    if impl is None or not isinstance(current, np.ndarray):
         return False
     make, size = _POSE_MESSAGES[name]
     v = tuple(map(float, np.ravel(value)))
@@ -148,26 +166,93 @@ def _set_pose(handle, name: str, value) -> bool:
     if all(abs(a - b) <= 1e-8 + 1e-5 * abs(b) for a, b in zip(v, current.tolist())):
         return True  # what the setter's np.allclose(value, current) skips
     current[:] = v
-    queue(make(impl.name, v))
+    impl.api._queue_scene_message(make(impl.name, v))
     return True
+
+
+def _same_plain_type(value, current) -> bool:
+    """value and current are both str, bool, float or int (the same one), or tuples of as many floats."""
+    if type(value) is not type(current):
+        return False
+    if type(value) is tuple:
+        return len(value) == len(current) and all(type(x) is float for x in (*value, *current))
+    return type(value) in _PLAIN_TYPES
+
+
+def _set_props(handle, values: dict) -> bool:
+    """handle.<name> = value for each plain props field of a scene node in `values` (points, colors,
+    scales, text, ...), as viser's generic props assignment does it: an array is cast to the stored
+    array's dtype (colours to uint8 by viser's own rule) and stored, a str / bool / number of the stored
+    type is stored; then ONE SceneNodeUpdateMessage carries private copies of the changed values (viser
+    sends one message per assignment, and skips nothing cheaper: its per-call matching of type hints was
+    most of an assignment's cost). False, and nothing done, where that rule may not be what the handle
+    does (a property setter, an assignment hook, a type change, a removed node): then setattr is used."""
+    impl = _live_node(handle)
+    cls = type(handle)
+    if impl is None or cls._on_prop_assigned is not AssignablePropsBase._on_prop_assigned:
+        return False
+    props = impl.props
+    for name, value in values.items():
+        if isinstance(getattr(cls, name, None), property) or name not in handle._prop_hints:
+            return False
+        current = getattr(props, name)
+        if not (isinstance(current, np.ndarray) or _same_plain_type(value, current)):
+            return False
+    updates = {}
+    for name, value in values.items():
+        current = getattr(props, name)
+        if isinstance(current, np.ndarray):
+            v = np.asarray(value)
+            if current.dtype == np.uint8 and "color" in name:
+                v = colors_to_uint8(v)
+            v = v.astype(current.dtype)  # a copy: neither the caller's array nor the stored one
+            if v.shape == current.shape:
+                current[:] = v
+            else:
+                setattr(props, name, v.copy())
+        elif value == current:
+            continue
+        else:
+            v = value
+            setattr(props, name, v)
+        updates[name] = v
+    if updates:
+        impl.api._queue_scene_message(_viser_messages.SceneNodeUpdateMessage(impl.name, updates))
+    return True
+
+
+def _token(value):
+    return value if isinstance(value, str | bool) else np.asarray(value, dtype=np.float64).tobytes()
 
 
 class Assigner:
     """put(handle, name, value): assign a handle property unless it equals the last value put there
     (a bytes comparison, cheaper than viser's own check; viser sends nothing for unchanged values either).
-    A scene node's position and wxyz go through _set_pose."""
+    A scene node's position and wxyz go through _set_pose, its other plain props through _set_props;
+    put.props(handle, name=value, ...) sends the changed ones of several props in one message."""
 
     def __init__(self):
         self._last: dict[tuple[int, str], object] = {}
 
     def __call__(self, handle, name: str, value) -> None:
-        token = value if isinstance(value, str | bool) else np.asarray(value, dtype=np.float64).tobytes()
-        key = (id(handle), name)
-        if self._last.get(key) == token:
+        self.props(handle, **{name: value})
+
+    def props(self, handle, **values) -> None:
+        changed, tokens = {}, {}
+        for name, value in values.items():
+            key, token = (id(handle), name), _token(value)
+            if self._last.get(key) != token:
+                changed[name], tokens[key] = value, token
+        if not changed:
             return
-        if not (name in _POSE_MESSAGES and _set_pose(handle, name, value)):
-            setattr(handle, name, value)
-        self._last[key] = token
+        poses = {k: changed.pop(k) for k in _POSE_MESSAGES if k in changed}
+        for name, value in poses.items():
+            if not _set_pose(handle, name, value):
+                setattr(handle, name, value)
+        if changed and not _set_props(handle, changed):
+            for name, value in changed.items():
+                setattr(handle, name, value)
+        self._last.update(tokens)
 
 
 class Layer:

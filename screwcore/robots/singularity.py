@@ -4,7 +4,8 @@ Same definitions, tolerances and sentences as lint.singularity_report / lint.dep
 k columns of J (each scaled to unit length) is dependent when fewer than k of its singular values exceed
 tol; the groups are the minimal dependent sets, smallest first. Here every candidate set is zero-padded to
 the same width and all their singular values come from one batched SVD; the sets are then taken by size,
-skipping those that contain a group already found, as in the one-at-a-time search.
+skipping those that contain a group already found, as in the one-at-a-time search. Columns whose removal
+lowers the rank of J (coloops) are in no dependent set, so the sets are drawn from the other columns only.
 """
 
 from __future__ import annotations
@@ -30,7 +31,12 @@ def dependent_groups_batched(J: np.ndarray, tol: float = RANK_TOL, max_joints: i
     groups = [[i] for i in zero]
     rank_all = _rank(Jn, tol)
     live = [i for i in range(n) if i not in zero]
-    sizes = range(2, min(n, rank_all + 1) + 1)
+    if len(live) > 2 and rank_all < len(live):
+        # a column whose removal lowers the rank (a coloop) is in no dependent set: search the others
+        others = np.array([[j for j in live if j != i] for i in live])
+        drop = (np.linalg.svd(np.moveaxis(Jn[:, others], 0, 1), compute_uv=False) > tol).sum(axis=-1)
+        live = [i for i, r in zip(live, drop.tolist()) if r == rank_all]
+    sizes = range(2, min(len(live), rank_all + 1) + 1)
     subsets = [c for k in sizes for c in combinations(live, k)]
     if not subsets:
         return groups
