@@ -123,3 +123,39 @@ def test_to_frame_inverts_the_pose(R, t, p):
     T = np.eye(4)
     T[:3, :3], T[:3, 3] = R, t
     assert np.allclose(R @ geometry.to_frame(T, p) + t, p, atol=1e-9)
+
+
+@given(vec(6), vec(3), st.sampled_from([2, 3, 5]), st.floats(0.1, 3.0))
+def test_helical_field_is_v_plus_omega_cross_p_on_the_axis_grid(V, near, n, extent):
+    if np.linalg.norm(V) < 1e-3:
+        return
+    f = geometry.helical_field(V, near, extent, n)
+    axis = sc.screw_axis(V)
+    centre = geometry.nearest_axis_point(axis.point, axis.direction, near)
+    grid = geometry.axis_grid(centre, axis.direction, extent, n)
+    expected = sc.point_velocity(V, grid)  # v + ω × p, by screws.point_velocity
+    speed = np.linalg.norm(expected, axis=-1)
+    keep = speed > 1e-9 * speed.max()
+    assert np.allclose(f.points, grid[keep], atol=1e-12)
+    assert np.allclose(f.velocities, expected[keep], atol=1e-12)
+    assert np.allclose(f.speed, speed[keep], atol=1e-12)
+    assert f.axis.pitch == axis.pitch or (math.isinf(f.axis.pitch) and math.isinf(axis.pitch))
+
+
+def test_helical_field_leaves_out_the_still_points_of_a_rotation():
+    V = np.array([0.0, 0.0, 3.0, 0.0, -6.0, 0.0])  # the hinge about z through (2, 0, 0)
+    f = geometry.helical_field(V, (2.0, 0.0, 0.0), 1.0, 3)  # odd n: the middle column lies on the axis
+    assert len(f.points) == 27 - 3
+    assert np.all(np.linalg.norm(f.points[:, :2] - [2.0, 0.0], axis=-1) > 0.5)
+    with pytest.raises(ValueError, match="one twist"):
+        geometry.helical_field(np.zeros((2, 6)) + 1.0, (0, 0, 0), 1.0, 3)
+
+
+@given(vec(6))
+def test_screw_axis_of_one_twist_equals_its_batched_value_bit_for_bit(V):
+    if np.abs(V).max() < 1e-100:  # |ω|² and |v|² underflow to 0: the zero twist to both paths
+        return
+    for W in (V, V * np.array([0, 0, 0, 1, 1, 1.0]) + np.array([1e-14, 0, 0, 0, 0, 0])):
+        one, batch = sc.screw_axis(W), sc.screw_axis(W[None])
+        for a, b in zip(one, batch):
+            assert np.array_equal(np.ravel(a), np.ravel(b))

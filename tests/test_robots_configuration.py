@@ -9,6 +9,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 import screwcore as sc
+from screwcore.robots import configuration as config
 from screwcore.robots.configuration import link_frames_at, tool_jacobian
 
 ROBOTS = {name: sc.load_robot(name) for name in ("ur5", "panda", "planar_3r", "scara_cobra600")}
@@ -64,3 +65,29 @@ def test_zero_joint_robot_and_bad_shapes():
         link_frames_at(robot, np.zeros((2, 6)))
     with pytest.raises(ValueError, match="J_s"):
         tool_jacobian(np.zeros((5, 6)), np.eye(4))
+
+
+@pytest.mark.parametrize("name", sorted(ROBOTS))
+@given(data=st.data())
+def test_configuration_equals_the_separate_functions(name, data):
+    robot = ROBOTS[name]
+    theta = data.draw(configuration(robot))
+    c = config.configuration(robot, theta)
+    assert np.allclose(c.motions, sc.exp_se3(robot.screws * theta[:, None]), atol=1e-12)
+    assert np.allclose(c.frames, robot.frames(theta), atol=1e-12)
+    assert np.allclose(c.T, robot.fk(theta), atol=1e-12)
+    assert np.allclose(c.J_s, robot.jacobian(theta), atol=1e-12)
+    assert np.allclose(c.singular_values, np.linalg.svd(robot.jacobian(theta), compute_uv=False), atol=1e-12)
+    # nesting: frame k's pose is the product of the motions of joints 1..k+1 times its home pose
+    P = np.eye(4)
+    for k in range(robot.dof):
+        P = P @ c.motions[k]
+        assert np.allclose(P @ robot.link_frames[k], c.frames[k], atol=1e-12)
+    R, radii = c.ellipsoid
+    J_tool = sc.jacobian_tool(robot.home, robot.screws, theta)
+    J_v = J_tool[3:]
+    assert np.allclose(R @ np.diag(radii**2) @ R.T, J_v @ J_v.T, atol=1e-10)
+    assert np.allclose(R.T @ R, np.eye(3), atol=1e-12) and np.linalg.det(R) > 0
+    assert np.all(np.diff(radii) >= 0)
+    lengths = np.sort(np.linalg.norm(sc.manipulability(J_tool).linear_axes, axis=-2))
+    assert np.allclose(radii, lengths, atol=1e-9)
