@@ -36,7 +36,11 @@ def test_same_report_as_singularity_report(name, data):
     # zero some joints: UR5 θ3 = 0 (elbow) and θ5 = 0 (wrist) and home are singular
     for i in data.draw(st.lists(st.integers(0, robot.dof - 1), max_size=robot.dof)):
         theta[i] = 0.0
-    assert singularity_report_from_jacobian(robot, robot.jacobian(theta)) == singularity_report(robot, theta)
+    J = robot.jacobian(theta)
+    expected = singularity_report(robot, theta)
+    assert singularity_report_from_jacobian(robot, J) == expected
+    sv = np.linalg.svd(J, compute_uv=False)  # handed in, as the robot view does
+    assert singularity_report_from_jacobian(robot, J, singular_values=sv) == expected
 
 
 def test_ur5_wrist_and_elbow_together():

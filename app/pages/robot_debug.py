@@ -275,7 +275,12 @@ class RobotDebugView(RobotView):
                 np.asarray(axes.direction).reshape(-1, 3)[turning],
                 q[turning],
             )
-        state = DebugState(J=J, omega=J[:3].T.copy(), q=q, report=singularity_report_from_jacobian(self.robot, c.J_s))
+        state = DebugState(
+            J=J,
+            omega=J[:3].T.copy(),
+            q=q,
+            report=singularity_report_from_jacobian(self.robot, c.J_s, singular_values=c.singular_values),
+        )
         if self.robot.reference_fk is not None:
             try:
                 state.T_ref = np.asarray(self.robot.reference_fk(c.theta), dtype=float).reshape(4, 4)

@@ -191,7 +191,7 @@ class ChainView:
         for view, name in zip(self.screw_views, names):
             if view.names[0] != name:
                 view.names[0] = name
-                view.refresh()
+                view.relabel()
 
     def set_highlight(self, highlight: dict[int, tuple[int, int, int]]) -> None:
         """Colours drawn instead of the pitch class for some joint screws (joint index -> RGB)."""

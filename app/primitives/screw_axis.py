@@ -112,6 +112,12 @@ class ScrewAxesView(Layer):
         colors = self._colors()
         self.put.props(self.lines, colors=np.repeat(colors[:, None, :], 2, axis=1))
         self.put.props(self.arrows, colors=colors)
+        self.relabel()
+
+    def relabel(self) -> None:
+        """Redraw the labels' text from the last axes drawn (after `names` changed)."""
+        if self.axes is None:
+            return
         for i, label in enumerate(self.labels):
             self.put(label, "text", self.label_text(i, self._pitch[i], self._magnitude[i]))
 

@@ -17,8 +17,11 @@ import numpy as np
 from .lint import RANK_TOL, SingularityReport, _explanations, _rank, dependent_groups
 
 
-def dependent_groups_batched(J: np.ndarray, tol: float = RANK_TOL, max_joints: int = 12) -> list[list[int]]:
-    """lint.dependent_groups(J, tol, max_joints), with one batched SVD for all candidate sets."""
+def dependent_groups_batched(
+    J: np.ndarray, tol: float = RANK_TOL, max_joints: int = 12, rank: int | None = None
+) -> list[list[int]]:
+    """lint.dependent_groups(J, tol, max_joints), with one batched SVD for all candidate sets. `rank`: the
+    rank of J with its columns scaled to unit length, when the caller has it."""
     J = np.asarray(J, dtype=np.float64)
     if J.ndim != 2 or J.shape[0] != 6:
         raise ValueError(f"J must have shape (6, n), got {J.shape}")
@@ -29,7 +32,7 @@ def dependent_groups_batched(J: np.ndarray, tol: float = RANK_TOL, max_joints: i
     zero = [i for i in range(n) if norms[i] < tol]
     Jn = J / np.where(norms < tol, 1.0, norms)
     groups = [[i] for i in zero]
-    rank_all = _rank(Jn, tol)
+    rank_all = _rank(Jn, tol) if rank is None else rank
     live = [i for i in range(n) if i not in zero]
     if len(live) > 2 and rank_all < len(live):
         # a column whose removal lowers the rank (a coloop) is in no dependent set: search the others
@@ -54,10 +57,11 @@ def dependent_groups_batched(J: np.ndarray, tol: float = RANK_TOL, max_joints: i
     return groups
 
 
-def singularity_report_from_jacobian(robot, J, tol: float = RANK_TOL) -> SingularityReport:
+def singularity_report_from_jacobian(robot, J, tol: float = RANK_TOL, singular_values=None) -> SingularityReport:
     """lint.singularity_report(robot, θ) given J = robot.jacobian(θ) (6, n): rank of J, the minimal
     dependent groups of joint screws and the sentence saying why, without recomputing J. The group search
-    runs only when the rank test (one SVD of the unit-length columns) finds J rank-deficient."""
+    runs only when the rank test (one SVD of the unit-length columns) finds J rank-deficient.
+    `singular_values`: those of J (descending), when the caller has them."""
     J = np.asarray(J, dtype=np.float64)
     n = robot.dof
     if J.shape != (6, n):
@@ -65,13 +69,13 @@ def singularity_report_from_jacobian(robot, J, tol: float = RANK_TOL) -> Singula
     full = min(6, n)
     norms = np.linalg.norm(J, axis=0)
     Jn = J / np.where(norms < tol, 1.0, norms)
-    s = np.linalg.svd(J, compute_uv=False)
+    s = np.linalg.svd(J, compute_uv=False) if singular_values is None else np.asarray(singular_values, dtype=float)
     sigma_min = float(s[full - 1]) if full else 0.0
     rank = _rank(Jn, tol)
     if rank >= full:
         msg = f"not singular (rank {rank}, σ_min = {sigma_min:.3g})"
         return SingularityReport(False, rank, full, sigma_min, [], [], msg)
-    groups = dependent_groups_batched(J, tol)
+    groups = dependent_groups_batched(J, tol, rank=rank)
     dependent = sorted({i for g in groups for i in g})
     reasons = "; ".join(_explanations(robot, J, groups)) or "dependent screws"
     msg = f"singular (rank {rank} of {full}, σ_min = {sigma_min:.3g}): {reasons}"
