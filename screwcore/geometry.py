@@ -67,6 +67,26 @@ def segment_frame(a, b) -> tuple[np.ndarray, np.ndarray]:
     return axis_frame((a + b) / 2, safe), length
 
 
+def segment_poses(a, b) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(midpoints, wxyz, lengths) for segments from a to b (..., 3): wxyz (..., 4) is the unit quaternion
+    of the shortest rotation taking z to (b − a)/|b − a|, q ∝ (1 + ẑ·u, ẑ × u) (a half turn about x for
+    u = −z, the identity for a = b). It poses a unit cylinder along local z, like segment_frame, with the
+    quaternion written out instead of the frame."""
+    a = as_array(a, "a", (3,))
+    b = as_array(b, "b", (3,))
+    d = b - a
+    lengths = np.sqrt(np.einsum("...i,...i->...", d, d))
+    u = d / np.where(lengths > 0, lengths, 1.0)[..., None]
+    q = np.zeros(d.shape[:-1] + (4,))
+    q[..., 0] = 1.0 + u[..., 2]
+    q[..., 1] = -u[..., 1]
+    q[..., 2] = u[..., 0]
+    q[lengths == 0] = (1.0, 0.0, 0.0, 0.0)
+    q[(lengths > 0) & (q[..., 0] < 1e-9)] = (0.0, 1.0, 0.0, 0.0)
+    q /= np.sqrt(np.einsum("...i,...i->...", q, q))[..., None]
+    return (a + b) / 2, q, lengths
+
+
 def nearest_axis_point(point, direction, near) -> np.ndarray:
     """The point of the line through `point` along `direction` that is nearest to `near`."""
     p = as_array(point, "point", (3,))

@@ -159,3 +159,22 @@ def test_screw_axis_of_one_twist_equals_its_batched_value_bit_for_bit(V):
         one, batch = sc.screw_axis(W), sc.screw_axis(W[None])
         for a, b in zip(one, batch):
             assert np.array_equal(np.ravel(a), np.ravel(b))
+
+
+@given(vec(3), vec(3))
+def test_segment_poses_turn_z_onto_the_segment(a, b):
+    from tests.scene_util import quat_matrix
+
+    middle, q, length = geometry.segment_poses(a[None], b[None])
+    assert np.allclose(middle[0], (a + b) / 2) and np.isclose(length[0], np.linalg.norm(b - a))
+    assert np.isclose(np.linalg.norm(q[0]), 1.0)
+    R = quat_matrix(q[0])
+    assert np.allclose(R.T @ R, np.eye(3), atol=1e-12) and np.isclose(np.linalg.det(R), 1.0)
+    if length[0] > 1e-9:
+        assert np.allclose(R @ [0, 0, 1], (b - a) / length[0], atol=1e-9)
+
+
+def test_segment_poses_of_the_degenerate_directions():
+    z = np.zeros(3)
+    _, q, length = geometry.segment_poses(np.array([z, z, z]), np.array([z, [0, 0, -2.0], [0, 0, 3.0]]))
+    assert np.allclose(q, [[1, 0, 0, 0], [0, 1, 0, 0], [1, 0, 0, 0]]) and np.allclose(length, [0, 2, 3])

@@ -228,20 +228,20 @@ class ChainView:
 
     def draw(self, s: ChainState) -> None:
         points = np.concatenate([np.zeros((1, 3)), s.frames[:, :3, 3]], axis=0)
-        T_links, lengths = geometry.segment_frame(points[:-1], points[1:])
+        middle, q_links, lengths = geometry.segment_poses(points[:-1], points[1:])
         r = np.where(lengths > 1e-9, self.radius, 0.0)  # a zero-length link is not drawn
         R_ell, radii = s.ellipsoid
         R_local = s.T[:3, :3].T @ R_ell  # the ellipsoid hangs below the end-effector frame
-        # one quaternion conversion for every rotation drawn: joint motions, links, ellipsoid
+        # one quaternion conversion for the joint motions and the ellipsoid
         n = len(s.motions)
-        q = style.wxyz(np.concatenate([s.motions[:, :3, :3], T_links[:, :3, :3], R_local[None]], axis=0))
+        q = style.wxyz(np.concatenate([s.motions[:, :3, :3], R_local[None]], axis=0))
         put = self.put
         for k in range(n):
             put.props(self.bodies[k + 1], position=s.motions[k, :3, 3], wxyz=q[k])
         put.props(
             self.links,
-            batched_positions=T_links[:, :3, 3],
-            batched_wxyzs=q[n:-1],
+            batched_positions=middle,
+            batched_wxyzs=q_links,
             batched_scales=np.stack([r, r, lengths], axis=-1),
         )
         scale = tuple(float(x) for x in np.maximum(radii * self.ellipsoid_scale, 1e-4))

@@ -20,6 +20,8 @@ from itertools import combinations
 
 import numpy as np
 
+from ..so3 import _cross
+
 TOL = 1e-6
 RANK_TOL = 1e-8
 
@@ -198,7 +200,7 @@ def _lines(cols: np.ndarray):
     w, v = cols[:3].T, cols[3:].T
     nw = np.linalg.norm(w, axis=1, keepdims=True)
     d = w / nw
-    q = np.cross(w, v) / nw**2
+    q = _cross(w, v) / nw**2
     return d, q
 
 
@@ -235,7 +237,7 @@ def explain_group(robot, J: np.ndarray, group: list[int], tol: float = 1e-6) -> 
         pitches = np.einsum("ik,ik->k", w, cols[3:]) / np.einsum("ik,ik->k", w, w)
         if np.abs(pitches).max() < tol:
             d, q = _lines(cols)
-            parallel = np.abs(np.cross(d[0], d)).max() < tol
+            parallel = np.abs(_cross(d[0], d)).max() < tol
             plane = _common_plane(d, q, tol)
             point = None if parallel else _common_point(d, q, tol)
             if k == 2:

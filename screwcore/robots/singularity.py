@@ -37,7 +37,7 @@ def dependent_groups_batched(
     if len(live) > 2 and rank_all < len(live):
         # a column whose removal lowers the rank (a coloop) is in no dependent set: search the others
         others = np.array([[j for j in live if j != i] for i in live])
-        drop = (np.linalg.svd(np.moveaxis(Jn[:, others], 0, 1), compute_uv=False) > tol).sum(axis=-1)
+        drop = (np.linalg.svd(Jn[:, others].transpose(1, 0, 2), compute_uv=False) > tol).sum(axis=-1)
         live = [i for i, r in zip(live, drop.tolist()) if r == rank_all]
     sizes = range(2, min(len(live), rank_all + 1) + 1)
     subsets = [c for k in sizes for c in combinations(live, k)]
@@ -47,7 +47,7 @@ def dependent_groups_batched(
     # which never counts towards the rank): the ranks of all of them from one batched SVD
     k_max = max(len(c) for c in subsets)
     padded = np.array([c + (n,) * (k_max - len(c)) for c in subsets])  # column n: zeros
-    stack = np.moveaxis(np.concatenate([Jn, np.zeros((6, 1))], axis=1)[:, padded], 0, 1)  # (sets, 6, k_max)
+    stack = np.concatenate([Jn, np.zeros((6, 1))], axis=1)[:, padded].transpose(1, 0, 2)  # (sets, 6, k_max)
     ranks = (np.linalg.svd(stack, compute_uv=False) > tol).sum(axis=-1).tolist()
     found: list[set] = [set(g) for g in groups]
     for c, r in zip(subsets, ranks):  # by size, then in combinations order, as lint.dependent_groups
