@@ -307,8 +307,7 @@ def test_joint_slider_changes_exactly_the_dependent_nodes(app, tab):
         c.links.name,  # links are drawn in space coordinates
         c.ellipsoid.name,
         *(v.labels[0].name for v in c.screw_views[3:]),  # S_4(θ)..S_6(θ) moved: their ω and q change
-        p.name("twist_axis", "lines"),
-        p.name("twist_axis", "arrows"),
+        p.name("twist_axis"),  # V_s's axis moves: its frame; its pitch and |ω| change: its label
         p.name("twist_axis", "label0"),
         p.name("field", "arrows"),
     }
@@ -344,7 +343,8 @@ def test_zero_rates_hide_the_twist_and_field(app, tab):
     p.rate_sliders[0].value = 1.0
     assert node(tab, p, "field").visible
     # joint 1 at 1 rad/s about z through the origin: V_s = (0, 0, 1, 0, 0, 0), an axis through 0
-    a, b = np.asarray(node(tab, p, "twist_axis", "lines").points[0], dtype=float)
+    lines = node(tab, p, "twist_axis", "lines")
+    a, b = to_world(tab, lines.name, np.asarray(lines.points[0], dtype=float))
     assert line_distance(a, b, np.zeros(3)) < TOL
 
 

@@ -12,8 +12,9 @@ import screwcore as sc
 from screwcore import geometry
 
 from ..page import Page, register_page
-from ..primitives import ChainState, ChainView, ScrewAxisView, VelocityFieldView, style
+from ..primitives import ChainState, ChainView, VelocityFieldView, style
 from ..primitives.chain import chain_state, robot_size
+from ..primitives.screw_axis import MovingScrewAxisView
 
 DEFAULT_RANGE = {"revolute": math.pi, "prismatic": 1.0}  # slider half-range for an unlimited joint
 
@@ -129,7 +130,7 @@ class RobotView(Page):
 
     def build_scene(self, field_density: int) -> None:
         self.chain = ChainView(self.scene, self.name("chain"), self.robot)
-        self.twist_axis = ScrewAxisView(
+        self.twist_axis = MovingScrewAxisView(
             self.scene, self.name("twist_axis"), name="V_s", length=3 * self.size, arrow_length=0.3 * self.size
         )
         self.field = VelocityFieldView(

@@ -130,3 +130,33 @@ class ScrewAxisView(ScrewAxesView):
 
     def update(self, axis: ScrewAxis, anchor=None) -> None:
         super().update(axis, None if anchor is None else np.reshape(anchor, (1, 3)))
+
+
+class MovingScrewAxisView(ScrewAxisView):
+    """One screw axis drawn once in its own frame, the root node: its line, arrow and label lie along the
+    local z axis, and update() poses the root at the drawn centre with z along the axis (geometry.axis_frame),
+    so a moved axis costs one pose and no geometry; the local drawing is redone only when the label's text
+    or the kind of axis (a line, or a free vector for pitch ∞) changes."""
+
+    def __init__(self, scene, prefix: str, **kwargs):
+        super().__init__(scene, prefix, **kwargs)
+        self._drawn: tuple | None = None
+
+    def update(self, axis: ScrewAxis, anchor=None) -> None:
+        point = np.asarray(axis.point, dtype=float).reshape(3)
+        direction = np.asarray(axis.direction, dtype=float).reshape(3)
+        pitch, magnitude = float(np.reshape(axis.pitch, ())), float(np.reshape(axis.magnitude, ()))
+        translation = math.isinf(pitch)
+        if anchor is None:
+            start = point
+        else:
+            anchor = np.asarray(anchor, dtype=float).reshape(3)
+            start = anchor if translation else geometry.nearest_axis_point(point, direction, anchor)
+        T = geometry.axis_frame(start, direction)
+        self.put.props(self.root, position=T[:3, 3], wxyz=style.wxyz(T[:3, :3]))
+        key = (translation, self.label_text(0, pitch, magnitude))
+        if key != self._drawn:
+            local = ScrewAxis(np.zeros(3), np.array([0.0, 0.0, 1.0]), pitch, magnitude)
+            super().update(local, anchor=np.zeros(3))
+            self._drawn = key
+        self.axes = axis
