@@ -91,3 +91,23 @@ def test_configuration_equals_the_separate_functions(name, data):
     assert np.all(np.diff(radii) >= 0)
     lengths = np.sort(np.linalg.norm(sc.manipulability(J_tool).linear_axes, axis=-2))
     assert np.allclose(radii, lengths, atol=1e-9)
+
+
+@pytest.mark.parametrize("name", sorted(ROBOTS))
+@given(data=st.data())
+def test_axis_points_follow_the_link_frames_onto_the_current_axes(name, data):
+    from screwcore import geometry
+
+    robot = ROBOTS[name]
+    theta = data.draw(configuration(robot))
+    local = config.axis_points(robot)
+    frames = robot.frames(theta)
+    J = robot.jacobian(theta)
+    for i in range(robot.dof):
+        q = frames[i, :3, :3] @ local[i] + frames[i, :3, 3]
+        ax = sc.screw_axis(J[:, i])
+        origin = frames[i, :3, 3]
+        if np.isinf(ax.pitch):
+            assert np.allclose(q, origin, atol=1e-12)
+        else:  # on the current axis, and the nearest such point to the frame origin
+            assert np.allclose(q, geometry.nearest_axis_point(ax.point, ax.direction, origin), atol=1e-9)

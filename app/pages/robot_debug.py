@@ -18,6 +18,7 @@ import numpy as np
 import screwcore as sc
 from screwcore import geometry
 from screwcore.robots import RobotFileError, example_robots, lint, reference_error
+from screwcore.robots.configuration import axis_points
 from screwcore.robots.singularity import singularity_report_from_jacobian
 
 from ..page import register_page
@@ -116,6 +117,7 @@ class RobotDebugView(RobotView):
     def build_scene(self, field_density: int) -> None:
         super().build_scene(field_density)
         robot = self.robot
+        self.axis_points = axis_points(robot)  # joint axis points in link-frame coordinates: q of the labels
         self.meshes = RobotMeshesView(self.scene, self.name("meshes"), robot) if robot.meshes else None
         if self.meshes is not None:
             self.chain.links.visible = False
@@ -263,18 +265,11 @@ class RobotDebugView(RobotView):
 
     def compute_debug(self, c) -> DebugState:
         body = self.chain.mode == "body" and c.J_b is not None
-        J, axes = (c.J_b, c.body_axes) if body else (c.J_s, c.axes)
-        joints = c.frames[:-1, :3, 3]
-        anchors = geometry.to_frame(c.T, joints) if body else joints
-        translation = np.isinf(np.asarray(axes.pitch, dtype=float)).reshape(-1)
-        q = np.asarray(anchors, dtype=float).reshape(-1, 3).copy()
-        turning = ~translation
-        if turning.any():
-            q[turning] = geometry.nearest_axis_point(
-                np.asarray(axes.point).reshape(-1, 3)[turning],
-                np.asarray(axes.direction).reshape(-1, 3)[turning],
-                q[turning],
-            )
+        J = c.J_b if body else c.J_s
+        n = self.robot.dof
+        q = np.einsum("nij,nj->ni", c.frames[:n, :3, :3], self.axis_points) + c.frames[:n, :3, 3]
+        if body:
+            q = geometry.to_frame(c.T, q)
         state = DebugState(
             J=J,
             omega=J[:3].T.copy(),

@@ -96,3 +96,22 @@ def configuration(robot, theta) -> Configuration:
         R[:, 0] = -R[:, 0]
     sv = np.linalg.svd(J, compute_uv=False)
     return Configuration(E[:, 0], frames, T, J, sv, (R, np.sqrt(np.maximum(lam, 0.0))))
+
+
+def axis_points(robot) -> np.ndarray:
+    """(n, 3): for each joint i, the point of its home axis nearest the origin of link frame i (that origin
+    itself for a pure translation), in link frame i's coordinates. frames(θ)[i] maps it to the point of
+    S_i(θ)'s axis nearest that frame's origin at θ: the motion carrying frame i carries the axis too."""
+    n = robot.dof
+    F = robot.link_frames[:n]
+    origin = F[:, :3, 3]
+    if n == 0:
+        return np.zeros((0, 3))
+    w, v = robot.screws[:, :3], robot.screws[:, 3:]
+    nw = np.linalg.norm(w, axis=-1)
+    turning = nw > 1e-12 * np.linalg.norm(robot.screws, axis=-1)
+    q = origin.copy()
+    d = w[turning] / nw[turning, None]
+    p = np.cross(w[turning], v[turning]) / (nw[turning, None] ** 2)  # the axis point nearest the space origin
+    q[turning] = p + np.sum((origin[turning] - p) * d, axis=-1, keepdims=True) * d
+    return np.einsum("nji,nj->ni", F[:, :3, :3], q - origin)  # Rᵀ(q − o)
