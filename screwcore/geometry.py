@@ -90,8 +90,19 @@ def segment_poses(a, b) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 def nearest_axis_point(point, direction, near) -> np.ndarray:
     """The point of the line through `point` along `direction` that is nearest to `near`."""
     p = as_array(point, "point", (3,))
-    d = _unit(as_array(direction, "direction", (3,)), "direction")
+    d = as_array(direction, "direction", (3,))
     r = as_array(near, "near", (3,))
+    if p.shape == d.shape == r.shape == (3,):  # one line, in floats (the same formula)
+        p0, p1, p2 = p.tolist()
+        d0, d1, d2 = d.tolist()
+        r0, r1, r2 = r.tolist()
+        nd = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
+        if nd == 0:
+            raise ValueError("direction must be a non-zero vector")
+        d0, d1, d2 = d0 / nd, d1 / nd, d2 / nd
+        t = (r0 - p0) * d0 + (r1 - p1) * d1 + (r2 - p2) * d2
+        return np.array([p0 + t * d0, p1 + t * d1, p2 + t * d2])
+    d = _unit(d, "direction")
     return p + np.sum((r - p) * d, axis=-1, keepdims=True) * d
 
 
