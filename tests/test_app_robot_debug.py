@@ -219,14 +219,14 @@ def test_singular_ur5_wrist_highlights_the_dependent_joints(app, tab):
     dependent = [i for i in range(6) if tuple(colors[i]) == DEPENDENT]
     assert dependent == [1, 2, 3, 5]
     assert tuple(colors[0]) == style.ROTATION and tuple(colors[4]) == style.ROTATION
-    text = p.singular_readout.content
+    text = p.jacobian_readout.content
     assert "singular" in text and "parallel" in text and "2, 3, 4 and 6" in text
     assert "dependent" in drawn_screws(tab, p.chain).labels[5]
     assert float(re.search(r"σ_min\(J\)\*\* = (\S+)", text).group(1).replace("−", "-")) < 1e-9
     p.joint_sliders[4].value = 0.6
     colors = drawn_screws(tab, p.chain).colors
     assert not any(tuple(c) == DEPENDENT for c in colors)
-    assert "independent" in p.singular_readout.content
+    assert "independent" in p.jacobian_readout.content
 
 
 BAD = """\
@@ -271,7 +271,7 @@ def test_malformed_upload_notifies_naming_the_file_and_the_server_keeps_serving(
     p = wait_for(lambda: app.page(tab))
     assert p.robot.name == "Planar 3R" and not p.closed  # the robot on screen before the upload
     p.joint_sliders[0].value = 0.5  # the page still works
-    assert "σ_min" in p.singular_readout.content
+    assert "σ_min" in p.jacobian_readout.content
     other, client = open_tab(app.server)  # and the server still serves new tabs
     try:
         assert wait_for(lambda: app.page(client)) is not None

@@ -94,8 +94,7 @@ class RobotDebugView(RobotView):
             with gui.add_folder("POE vs the file's kinematics", order=after_joints + 0.1):
                 self.reference_readout = gui.add_markdown("")
             with gui.add_folder("Jacobian and singularity", order=after_joints + 0.2):
-                self.singular_readout = gui.add_markdown("")
-                self.jacobian_readout = gui.add_markdown("")
+                self.jacobian_readout = gui.add_markdown("")  # the singularity verdict, then J's columns
             lint_open = bool(self.findings or robot.warnings)
             with gui.add_folder("Screw lint", expand_by_default=lint_open, order=after_joints + 0.3):
                 self.lint_readout = gui.add_markdown(text.lint_text(self.findings, robot.warnings))
@@ -307,12 +306,10 @@ class RobotDebugView(RobotView):
         super().show_readout(state)
         d: DebugState = state.debug
         c = state.chain
-        self.put(self.singular_readout, "content", text.singularity_text(d.report, c.sigma_min, c.condition))
-        self.put(
-            self.jacobian_readout,
-            "content",
-            text.jacobian_table(self.robot.joint_names, d.J, d.report.dependent, body=self.chain.mode == "body"),
-        )
+        body = self.chain.mode == "body"
+        verdict = text.singularity_text(d.report, c.sigma_min, c.condition)
+        table = text.jacobian_table(self.robot.joint_names, d.J, d.report.dependent, body=body)
+        self.put(self.jacobian_readout, "content", f"{verdict}\n\n{table}")
         if self.robot.reference_fk is None:
             note = (
                 f"**{self.robot.name}** is a screw list: it has no forward kinematics of its own to compare "
