@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import asyncio
 import functools
 import logging
 import threading
@@ -101,10 +102,38 @@ class Page:
         """guarded() for this page's client, run under the page lock. Usable as a decorator."""
         return guarded(self.client, fn, title=title or f"{self.title or self.key}: error", lock=self.lock)
 
-    def on(self, handle, fn):
-        """Register fn as the guarded, locked on_update / on_click callback of a GUI handle."""
+    def on(self, handle, fn, *, on_loop: bool = False):
+        """Register fn as the guarded, locked on_update / on_click callback of a GUI handle.
+
+        on_loop=True, for callbacks that only recompute and redraw: a change that comes from the browser
+        runs fn on viser's event loop instead of its thread pool (that hop cost about 0.4 ms of a robot
+        view's 4–5 ms per slider move), unless another thread is inside this page (then fn goes to a
+        pool thread, so the loop never waits for the page lock); an assignment made on the server still
+        runs fn at once in the assigning thread, as viser runs plain callbacks. fn must not wait for the
+        event loop."""
+        cb = self.guard(fn)
         register = handle.on_click if isinstance(handle, viser.GuiButtonHandle) else handle.on_update
-        register(self.guard(fn))
+        if not on_loop:
+            register(cb)
+            return handle
+
+        async def from_browser(event):
+            if event.client is None:
+                return  # an assignment on the server: from_server runs it
+            if not self.lock.acquire(blocking=False):
+                asyncio.get_running_loop().run_in_executor(None, cb, event)
+                return
+            try:
+                cb(event)
+            finally:
+                self.lock.release()
+
+        def from_server(event):
+            if event.client is None:
+                cb(event)
+
+        register(from_browser)  # first: viser awaits async callbacks in order, then queues plain ones
+        register(from_server)
         return handle
 
     def own(self, handle):

@@ -7,6 +7,7 @@ import re
 import socket
 import subprocess
 import sys
+import threading
 import time
 from pathlib import Path
 
@@ -104,6 +105,40 @@ def test_rapid_slider_updates_leave_the_latest_picture(make_app, monkeypatch):
     theta[1] = values[-1]
     ee = world_pose(c, p.chain.ee.frame.name)
     assert np.allclose(ee[:3, 3], sc.fk_space(UR5_M, UR5_S, theta)[:3, 3], atol=1e-5)
+
+
+def event_loop_thread(app) -> threading.Thread:
+    seen = []
+    app.server.get_event_loop().call_soon_threadsafe(lambda: seen.append(threading.current_thread()))
+    return wait_for(lambda: seen and seen[0])
+
+
+def test_browser_slider_moves_redraw_on_the_event_loop_and_never_wait_for_a_busy_page(make_app, monkeypatch):
+    app = make_app("robot", robot="ur5")
+    b, c = app.tab()
+    p = app.page(c)
+    loop_thread = event_loop_thread(app)
+    threads = []
+    real_update = p.update
+    monkeypatch.setattr(p, "update", lambda: (threads.append(threading.current_thread()), real_update()))
+
+    def drawn_at(t1: float) -> bool:
+        theta = np.array([0.0, t1, 0, 0, 0, 0])
+        return np.allclose(
+            world_pose(c, p.chain.ee.frame.name)[:3, 3], sc.fk_space(UR5_M, UR5_S, theta)[:3, 3], atol=1e-5
+        )
+
+    b.set_gui(p.joint_sliders[1], 0.4)  # moved in the browser: redrawn on viser's event loop
+    wait_for(lambda: drawn_at(0.4))
+    assert threads == [loop_thread]
+    p.joint_sliders[1].value = -0.3  # assigned on the server: redrawn at once, in the assigning thread
+    assert threads[-1] is threading.current_thread() and drawn_at(-0.3)
+    with p.lock:  # another thread inside the page: the browser's move waits in a pool thread ...
+        b.set_gui(p.joint_sliders[1], 0.9)
+        _, c2 = app.tab()  # ... and the event loop goes on serving: a second tab opens meanwhile
+        assert app.page(c2) is not None and drawn_at(-0.3)
+    wait_for(lambda: drawn_at(0.9))
+    assert threads[-1] not in (loop_thread, threading.current_thread())
 
 
 class _Boom(Page):

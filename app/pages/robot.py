@@ -139,13 +139,13 @@ class RobotView(Page):
 
     def connect(self) -> None:
         for s in self.joint_sliders + self.rate_sliders:
-            self.on(s, lambda _: self.update())
+            self.on(s, lambda _: self.update(), on_loop=True)
         self.on(self.zero, lambda _: self.go_home())
         self.on(self.screw_frame, lambda _: self.chain.set_mode(self.screw_frame.value))
         for c in (self.show_screws, self.show_ellipsoid, self.show_twist_axis, self.show_field):
             self.on(c, lambda _: self.update_layers())
-        self.on(self.field_extent, lambda _: self.update())
-        self.on(self.field_density, lambda _: self.update())
+        self.on(self.field_extent, lambda _: self.update(), on_loop=True)
+        self.on(self.field_density, lambda _: self.update(), on_loop=True)
         self.on(self.robot_menu, lambda _: self.switch_robot())
 
     # -- state -----------------------------------------------------------------------------------------
