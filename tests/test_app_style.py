@@ -35,6 +35,9 @@ def test_wxyz_rebuilds_the_matrix_and_matches_viser(qs):
     assert np.allclose(np.linalg.norm(got, axis=1), 1.0)
     assert np.allclose([matrix(v) for v in got], R, atol=1e-12)
     assert np.allclose(got, vtf.SO3.from_matrix(R).wxyz, atol=1e-12)
+    # up to 8 matrices take a float path, more the array path: the same numbers
+    many = style.wxyz(np.concatenate([R] * 9))
+    assert np.array_equal(many[: len(q)], np.array([style.wxyz(r) for r in R]))
 
 
 def test_wxyz_half_turns_identity_and_shapes():
