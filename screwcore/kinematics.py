@@ -289,7 +289,10 @@ def _ik(fk_twist, T_target, theta0, eomg, ev, max_iterations, damping, max_step)
         if done.all() or it == max_iterations:
             break
         Jt = np.swapaxes(J, -1, -2)
-        lam2 = damping**2 * np.minimum(1.0, np.hypot(wn, vn))  # damping fades as the error does
+        e = np.hypot(wn, vn)
+        lam2 = damping**2 * np.minimum(1.0, e) + 0.1 * e * e  # λ² fades with the error |V| (Levenberg–
+        # Marquardt with λ² ∝ |V|², after Yamashita and Fukushima): large steps near a singular start are
+        # damped, the last steps are Gauss–Newton's
         A = Jt @ J + lam2[..., None, None] * np.eye(theta.shape[-1])
         step = np.linalg.solve(A, np.einsum("...ij,...j->...i", Jt, V)[..., None])[..., 0]
         norm = np.linalg.norm(step, axis=-1, keepdims=True)
@@ -310,7 +313,8 @@ def _ik_inputs(S, M, T_target, theta0, name):
 
 
 def ik_space(S, M, T_target, theta0, eomg=1e-10, ev=1e-10, max_iterations=100, damping=1e-4, max_step=1.0):
-    """Damped Newton on θ ← θ + (J_sᵀJ_s + λ²I)⁻¹ J_sᵀ V_s with V_s = Ad_T log(T(θ)⁻¹ T_target)."""
+    """Damped Newton on θ ← θ + (J_sᵀJ_s + λ²I)⁻¹ J_sᵀ V_s with V_s = Ad_T log(T(θ)⁻¹ T_target),
+    λ² = damping²·min(1, |V|) + 0.1·|V|², each step at most max_step long."""
     S, M, T_target, theta0 = _ik_inputs(S, M, T_target, theta0, "S")
 
     def fk_twist(theta):
@@ -323,7 +327,8 @@ def ik_space(S, M, T_target, theta0, eomg=1e-10, ev=1e-10, max_iterations=100, d
 
 
 def ik_body(B, M, T_target, theta0, eomg=1e-10, ev=1e-10, max_iterations=100, damping=1e-4, max_step=1.0):
-    """Damped Newton on θ ← θ + (J_bᵀJ_b + λ²I)⁻¹ J_bᵀ V_b with V_b = log(T(θ)⁻¹ T_target)."""
+    """Damped Newton on θ ← θ + (J_bᵀJ_b + λ²I)⁻¹ J_bᵀ V_b with V_b = log(T(θ)⁻¹ T_target),
+    λ² = damping²·min(1, |V|) + 0.1·|V|², each step at most max_step long."""
     B, M, T_target, theta0 = _ik_inputs(B, M, T_target, theta0, "B")
 
     def fk_twist(theta):

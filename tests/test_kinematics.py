@@ -7,7 +7,7 @@ import math
 import modern_robotics as mr
 import numpy as np
 import pytest
-from hypothesis import given
+from hypothesis import example, given
 from hypothesis import strategies as st
 from scipy.linalg import expm
 from screw_strategies import robots, twists, vec
@@ -151,6 +151,7 @@ def test_joint_torques_hand_examples():
 
 
 @given(st.integers(0, 2**32 - 1))
+@example(seed=4177)  # the start is 0.02 rad from the wrist singularity θ5 = 0 (σ_min(J) = 0.015 at the target)
 def test_ik_recovers_poses_that_fk_produced(ur5, seed):
     M, S = ur5
     rng = np.random.default_rng(seed)
