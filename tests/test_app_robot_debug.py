@@ -19,7 +19,7 @@ from app.pages.robot_debug import DEPENDENT, LINT_ERROR
 from app.primitives import style
 from app.testing import open_tab, wait_for
 from tests.conftest import UR5_M, UR5_S
-from tests.scene_util import drawn_screws, quat_matrix, world_pose
+from tests.scene_util import drawn_screws, world_pose
 
 ROOT = Path(__file__).resolve().parents[1]
 ARM3 = ROOT / "tests" / "data" / "robots" / "arm_pkg" / "urdf" / "arm3.urdf"
@@ -118,16 +118,17 @@ def test_urdf_joint_axes_and_meshes_follow_yourdfpy(app, tab):
         points.append(T[:3, 3])
         directions.append(T[:3, :3] @ np.asarray(joint.axis, dtype=float) / np.linalg.norm(joint.axis))
     check_axes(tab, p, points, directions, robot.joint_names)
-    # a mesh drawn at its link's pose: link node pose ∘ mesh offset = yourdfpy link pose ∘ visual origin
+    # a mesh drawn at its link's pose, as the browser composes the nodes on its path = yourdfpy link pose ∘
+    # visual origin
     for key, (link, visual) in {0: ("link1", 0), 1: ("link2", 0)}.items():
-        frame = node(tab, p, "meshes", f"link{key}")
-        mesh = node(tab, p, "meshes", f"link{key}", "mesh0")
-        F = np.eye(4)
-        F[:3, :3], F[:3, 3] = quat_matrix(frame.wxyz), frame.position
-        L = np.eye(4)
-        L[:3, :3], L[:3, 3] = quat_matrix(mesh.wxyz), mesh.position
+        mesh = f"{p.meshes.links[key].name}/mesh0"
         expected = model.get_transform(link, "world") @ model.link_map[link].visuals[visual].origin
-        assert np.allclose(F @ L, expected, atol=1e-5)
+        assert np.allclose(world_pose(tab, mesh), expected, atol=1e-5)
+    p.show_meshes.value = False
+    assert not node(tab, p, "meshes").visible  # the base's node hangs below it
+    assert not any(tab.scene.get_handle_by_name(p.meshes.links[k].name).visible for k in (0, 1, 2))
+    p.show_meshes.value = True
+    assert all(tab.scene.get_handle_by_name(p.meshes.links[k].name).visible for k in (0, 1, 2))
     assert node(tab, p, "meshes", "base", "mesh0").visible and not node(tab, p, "chain", "links").visible
 
 
@@ -331,12 +332,15 @@ def test_upload_names_and_urdf_mesh_paths_stay_inside_the_upload():
     assert re.findall(r"filename=['\"]([^'\"]*)", out) == ["a.stl", "b.dae", "c.obj", "d.stl"]
 
 
-def test_a_joint_slider_poses_link_frames_and_never_resends_meshes(app, tab):
+def test_a_joint_slider_re_poses_one_body_node_and_never_resends_meshes(app, tab):
     from tests.test_app_scene import changed, snapshot
 
     p = app.open(tab, "robot", robot=sc.load_robot(str(ARM3)))
     set_theta(p, [0.4, -0.9, 1.3])
     before = snapshot(tab)
-    p.joint_sliders[1].value = 0.2  # the elbow moves link frames 1 and 2, not the base or link frame 0
-    got = {n for n in changed(before, snapshot(tab)) if "/meshes" in n}
-    assert got == {p.name("meshes", "link1"), p.name("meshes", "link2")}
+    p.joint_sliders[1].value = 0.2  # the elbow: its body node moves, carrying link frames 1 and 2 and their meshes
+    got = changed(before, snapshot(tab))
+    assert not {n for n in got if "mesh" in n}
+    assert p.chain.bodies[2].name in got and p.chain.bodies[1].name not in got and p.chain.bodies[3].name not in got
+    assert p.meshes.links[1].name.startswith(p.chain.bodies[2].name + "/")
+    assert p.meshes.links[2].name.startswith(p.chain.bodies[3].name + "/")  # below the elbow's node too

@@ -117,7 +117,9 @@ class RobotDebugView(RobotView):
         super().build_scene(field_density)
         robot = self.robot
         self.axis_points = axis_points(robot)  # joint axis points in link-frame coordinates: q of the labels
-        self.meshes = RobotMeshesView(self.scene, self.name("meshes"), robot) if robot.meshes else None
+        self.meshes = (
+            RobotMeshesView(self.scene, self.name("meshes"), robot, bodies=self.chain.bodies) if robot.meshes else None
+        )
         if self.meshes is not None:
             self.chain.links.visible = False
         label = f"reference end-effector ({robot.reference or 'the file'})"

@@ -1,5 +1,4 @@
-"""RobotMeshesView: a robot's link meshes, each added once under its link frame; moving the robot only
-poses the link frames (one position and one quaternion per link)."""
+"""RobotMeshesView: a robot's link meshes, each added once under a frame node for its link."""
 
 from __future__ import annotations
 
@@ -12,28 +11,39 @@ from .style import Layer
 
 
 class RobotMeshesView(Layer):
-    """Robot.meshes {frame index: [(trimesh, T_frame_mesh)]} drawn under one frame node per key:
-    `prefix/link{i}` posed at frames(θ)[i], `prefix/base` (key -1) fixed at the space frame. Each mesh
-    sits at its constant T_frame_mesh below its link's node."""
+    """Robot.meshes {frame index: [(trimesh, T_frame_mesh)]}, each mesh at its constant T_frame_mesh below
+    a frame node for its link frame; `prefix/base` (key -1) is fixed at the space frame.
 
-    def __init__(self, scene, prefix: str, robot: sc.Robot, *, visible: bool = True):
+    Without `bodies` the link frames are nodes `prefix/link{i}` posed at frames(θ)[i] by update(). With
+    `bodies` (ChainView.bodies: node k moves with joints 1..k) link frame i hangs below the body that
+    carries it, bodies[min(i + 1, n)], at its home pose (frames(θ)[i] = P_{i+1}(θ) F_i, and the last is
+    P_n(θ) M): the meshes then follow the joints with no update at all."""
+
+    def __init__(self, scene, prefix: str, robot: sc.Robot, *, bodies=None, visible: bool = True):
         self.scene = scene
         self.prefix = prefix
         self.root = scene.add_frame(prefix, show_axes=False, visible=visible)
+        self.nested = bodies is not None
+        n = robot.dof
         self.links: dict[int, object] = {}
         self.mesh_handles: list = []
         for key in sorted(robot.meshes):
-            frame = scene.add_frame(f"{prefix}/{self.node(key)}", show_axes=False)
+            if key < 0 or not self.nested:
+                frame = scene.add_frame(f"{prefix}/{self.node(key)}", show_axes=False)
+            else:
+                F = robot.link_frames[key] if key < n else robot.home
+                frame = scene.add_frame(
+                    f"{bodies[min(key + 1, n)].name}/mesh_{self.node(key)}",
+                    show_axes=False,
+                    position=F[:3, 3],
+                    wxyz=style.wxyz(F[:3, :3]),
+                    visible=visible,
+                )
             self.links[key] = frame
             for j, (mesh, T) in enumerate(robot.meshes[key]):
                 T = np.asarray(T, dtype=float)
                 self.mesh_handles.append(
-                    scene.add_mesh_trimesh(
-                        f"{prefix}/{self.node(key)}/mesh{j}",
-                        mesh,
-                        position=T[:3, 3],
-                        wxyz=style.wxyz(T[:3, :3]),
-                    )
+                    scene.add_mesh_trimesh(f"{frame.name}/mesh{j}", mesh, position=T[:3, 3], wxyz=style.wxyz(T[:3, :3]))
                 )
         self.put = style.Assigner()
 
@@ -41,13 +51,24 @@ class RobotMeshesView(Layer):
     def node(key: int) -> str:
         return "base" if key < 0 else f"link{key}"
 
+    @property
+    def visible(self) -> bool:
+        return self.root.visible
+
+    @visible.setter
+    def visible(self, value: bool) -> None:
+        self.root.visible = bool(value)
+        if self.nested:
+            for key, frame in self.links.items():
+                if key >= 0:
+                    frame.visible = bool(value)
+
     def update(self, frames) -> None:
-        """frames (n + 1, 4, 4): Robot.frames(θ)."""
+        """frames (n + 1, 4, 4): Robot.frames(θ) (nothing to do when the links hang below the chain's bodies)."""
         keys = [k for k in self.links if k >= 0]
-        if not keys:
+        if self.nested or not keys:
             return
         F = np.asarray(frames, dtype=float)[keys]
         q = style.wxyz(F[:, :3, :3])
         for i, k in enumerate(keys):
-            self.put(self.links[k], "position", F[i, :3, 3])
-            self.put(self.links[k], "wxyz", q[i])
+            self.put.props(self.links[k], position=F[i, :3, 3], wxyz=q[i])
