@@ -51,17 +51,14 @@ class RobotMeshesView(Layer):
     def node(key: int) -> str:
         return "base" if key < 0 else f"link{key}"
 
-    @property
-    def visible(self) -> bool:
-        return self.root.visible
+    def _show(self, value: bool) -> None:
+        """Show or hide the root and the link frames that hang below the chain's bodies instead."""
+        Layer.visible.fset(self, value)
+        for key, frame in self.links.items():
+            if self.nested and key >= 0:
+                frame.visible = bool(value)
 
-    @visible.setter
-    def visible(self, value: bool) -> None:
-        self.root.visible = bool(value)
-        if self.nested:
-            for key, frame in self.links.items():
-                if key >= 0:
-                    frame.visible = bool(value)
+    visible = property(Layer.visible.fget, _show)
 
     def update(self, frames) -> None:
         """frames (n + 1, 4, 4): Robot.frames(θ) (nothing to do when the links hang below the chain's bodies)."""
