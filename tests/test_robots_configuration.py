@@ -1,4 +1,4 @@
-"""link_frames_at and tool_jacobian: the same as Robot.frames and jacobian_tool, and the tool Jacobian's
+"""configuration and tool_jacobian: the same as Robot.frames, fk, jacobian and jacobian_tool, and the tool Jacobian's
 linear rows give the tool origin's velocity by central differences of fk."""
 
 from __future__ import annotations
@@ -10,7 +10,7 @@ from hypothesis import strategies as st
 
 import screwcore as sc
 from screwcore.robots import configuration as config
-from screwcore.robots.configuration import link_frames_at, tool_jacobian
+from screwcore.robots.configuration import tool_jacobian
 
 ROBOTS = {name: sc.load_robot(name) for name in ("ur5", "panda", "planar_3r", "scara_cobra600")}
 
@@ -21,10 +21,10 @@ def configuration(robot):
 
 @pytest.mark.parametrize("name", sorted(ROBOTS))
 @given(data=st.data())
-def test_link_frames_at_equals_robot_frames(name, data):
+def test_configuration_frames_equal_robot_frames(name, data):
     robot = ROBOTS[name]
     theta = data.draw(configuration(robot))
-    frames = link_frames_at(robot, theta)
+    frames = config.configuration(robot, theta).frames
     assert frames.shape == (robot.dof + 1, 4, 4)
     assert np.allclose(frames, robot.frames(theta), atol=1e-12)
     assert np.allclose(frames[-1], robot.fk(theta), atol=1e-12)
@@ -57,12 +57,12 @@ def test_zero_joint_robot_and_bad_shapes():
         limits=np.zeros((0, 2)),
         link_frames=M[None],
     )
-    assert np.array_equal(link_frames_at(fixed, np.zeros(0)), M[None])
+    assert np.array_equal(config.configuration(fixed, np.zeros(0)).frames, M[None])
     robot = ROBOTS["ur5"]
     with pytest.raises(ValueError, match="theta"):
-        link_frames_at(robot, np.zeros(5))
+        config.configuration(robot, np.zeros(5))
     with pytest.raises(ValueError, match="one configuration"):
-        link_frames_at(robot, np.zeros((2, 6)))
+        config.configuration(robot, np.zeros((2, 6)))
     with pytest.raises(ValueError, match="J_s"):
         tool_jacobian(np.zeros((5, 6)), np.eye(4))
 

@@ -1,15 +1,12 @@
 """A robot at one configuration θ, computed in few numpy calls (what a viewer needs on every slider move).
 
-link_frames_at(robot, θ) = robot.frames(θ): frame k (k < n) is exp([S_1]θ_1)⋯exp([S_{k+1}]θ_{k+1}) F_k
-(F = robot.link_frames), and the last is fk(θ). All n prefix products come from one batched fk_space over
-the rows of L ∘ θ, L the lower-triangular matrix of ones (row k keeps θ_1..θ_{k+1}; exp(0) = I).
-
 tool_jacobian(J_s, T) = jacobian_tool(M, S, θ) from J_s(θ) and T(θ) = fk(θ): rows (ω_i, v_i − p × ω_i),
 p the tool origin, i.e. each column moved to p by Ad of the translation by −p.
 
 configuration(robot, θ): what a viewer redraws on every slider move, from one pass over the joint
-exponentials E_i = exp([S_i]θ_i): the prefixes P_k = E_1⋯E_k give frame k = P_{k+1} F_k, T = P_n M and the
-columns Ad_{P_{i-1}} S_i of J_s; then the singular values of J_s and the tool's linear-velocity ellipsoid.
+exponentials E_i = exp([S_i]θ_i): the prefixes P_k = E_1⋯E_k give frame k = P_{k+1} F_k (F =
+robot.link_frames; robot.frames(θ)), T = P_n M and the columns Ad_{P_{i-1}} S_i of J_s; then the singular
+values of J_s and the tool's linear-velocity ellipsoid.
 """
 
 from __future__ import annotations
@@ -19,25 +16,10 @@ from typing import NamedTuple
 import numpy as np
 
 from .._checks import as_array
-from ..kinematics import _columns, _exps, _prefixes, _screws, fk_space
+from ..kinematics import _columns, _exps, _prefixes, _screws
 from ..screws import transform_twist
 
 _I4 = np.eye(4)
-
-
-def link_frames_at(robot, theta) -> np.ndarray:
-    """Poses (n + 1, 4, 4) of robot.link_frames at one θ (n,): the same as robot.frames(θ)."""
-    n = robot.dof
-    theta = as_array(theta, "theta", (n,))
-    if theta.ndim != 1:
-        raise ValueError(f"theta must have shape ({n},) (one configuration), got {theta.shape}")
-    if n == 0:
-        return robot.home[None].copy()
-    prefixes = fk_space(_I4, robot.screws, np.tril(np.ones((n, n))) * theta)  # (n, 4, 4)
-    frames = np.empty((n + 1, 4, 4))
-    np.matmul(prefixes, robot.link_frames[:n], out=frames[:n])
-    frames[n] = prefixes[n - 1] @ robot.home
-    return frames
 
 
 def tool_jacobian(J_s, T) -> np.ndarray:
