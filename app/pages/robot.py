@@ -12,9 +12,8 @@ import screwcore as sc
 from screwcore import geometry
 
 from ..page import Page, register_page
-from ..primitives import ChainState, ChainView, VelocityFieldView, style
+from ..primitives import ChainState, ChainView, MovingScrewAxisView, VelocityFieldView, style
 from ..primitives.chain import chain_state, robot_size
-from ..primitives.screw_axis import MovingScrewAxisView
 
 DEFAULT_RANGE = {"revolute": math.pi, "prismatic": 1.0}  # slider half-range for an unlimited joint
 

@@ -7,7 +7,7 @@ from .chain import ChainState, ChainView, chain_state
 from .field import VelocityFieldView
 from .frame import FrameView
 from .motion import ScrewMotionView
-from .screw_axis import ScrewAxesView, ScrewAxisView
+from .screw_axis import MovingScrewAxisView, ScrewAxesView, ScrewAxisView
 from .twist import TwistView
 from .wrench import WrenchView
 
@@ -15,6 +15,7 @@ __all__ = [
     "ChainState",
     "ChainView",
     "FrameView",
+    "MovingScrewAxisView",
     "ScrewAxesView",
     "ScrewAxisView",
     "ScrewMotionView",
