@@ -75,6 +75,13 @@ def _bases(k, scalar, theta):
     return k.bases(theta, sin, cos)
 
 
+def _rnea(chain, theta, dtheta=None, ddtheta=None, gravity=None, f_tip=None) -> np.ndarray:
+    """Recursive Newton–Euler over the batch; a None input counts as zero."""
+    n = _check_chain(chain).dof
+    inputs = dict(dtheta=(dtheta, n), ddtheta=(ddtheta, n), gravity=(gravity, 3), f_tip=(f_tip, 6))
+    return _evaluate(chain, _id_kernel, (n,), theta=(theta, n), **inputs)
+
+
 def _id_kernel(k, scalar, theta, dtheta, ddtheta, gravity, f_tip):
     return K.rnea(k, _bases(k, scalar, theta), dtheta, ddtheta, gravity, f_tip)
 
@@ -101,17 +108,7 @@ def inverse_dynamics(chain, theta, dtheta, ddtheta, gravity=GRAVITY, f_tip=None)
     (V_0 = 0, V̇_0 = (0, -g)); F_i = Ad_{T_{i+1,i}}ᵀ F_{i+1} + G_i V̇_i + {V_i, G_i V_i} (F_{n+1} = f_tip);
     τ_i = A_iᵀ F_i. A_i is joint i's screw in link frame {i}, T_{i,i-1} = exp(-[A_i]θ_i) M_{i,i-1}.
     """
-    n = _check_chain(chain).dof
-    return _evaluate(
-        chain,
-        _id_kernel,
-        (n,),
-        theta=(theta, n),
-        dtheta=(dtheta, n),
-        ddtheta=(ddtheta, n),
-        gravity=(gravity, 3),
-        f_tip=(f_tip, 6),
-    )
+    return _rnea(chain, theta, dtheta, ddtheta, gravity, f_tip)
 
 
 def mass_matrix(chain, theta) -> np.ndarray:
@@ -124,47 +121,17 @@ def mass_matrix(chain, theta) -> np.ndarray:
 def coriolis_forces(chain, theta, dtheta) -> np.ndarray:
     """c(θ, θ̇) (..., n): the velocity-product torques, inverse_dynamics with θ̈ = 0, g = 0, f_tip = 0
     (MR's VelQuadraticForces)."""
-    n = _check_chain(chain).dof
-    return _evaluate(
-        chain,
-        _id_kernel,
-        (n,),
-        theta=(theta, n),
-        dtheta=(dtheta, n),
-        ddtheta=(None, n),
-        gravity=(None, 3),
-        f_tip=(None, 6),
-    )
+    return _rnea(chain, theta, dtheta=dtheta)
 
 
 def gravity_forces(chain, theta, gravity=GRAVITY) -> np.ndarray:
     """g(θ) (..., n): the torques that hold the chain still against gravity, ∂U/∂θ."""
-    n = _check_chain(chain).dof
-    return _evaluate(
-        chain,
-        _id_kernel,
-        (n,),
-        theta=(theta, n),
-        dtheta=(None, n),
-        ddtheta=(None, n),
-        gravity=(gravity, 3),
-        f_tip=(None, 6),
-    )
+    return _rnea(chain, theta, gravity=gravity)
 
 
 def end_effector_forces(chain, theta, f_tip) -> np.ndarray:
     """J_b(θ)ᵀ f_tip (..., n): the torques that make the end-effector apply f_tip (end-effector frame)."""
-    n = _check_chain(chain).dof
-    return _evaluate(
-        chain,
-        _id_kernel,
-        (n,),
-        theta=(theta, n),
-        dtheta=(None, n),
-        ddtheta=(None, n),
-        gravity=(None, 3),
-        f_tip=(f_tip, 6),
-    )
+    return _rnea(chain, theta, f_tip=f_tip)
 
 
 def forward_dynamics(chain, theta, dtheta, tau, gravity=GRAVITY, f_tip=None) -> np.ndarray:
