@@ -118,7 +118,7 @@ class RobotDebugView(RobotView):
         robot = self.robot
         self.axis_points = axis_points(robot)  # joint axis points in link-frame coordinates: q of the labels
         self.meshes = (
-            RobotMeshesView(self.scene, self.name("meshes"), robot, bodies=self.chain.bodies) if robot.meshes else None
+            RobotMeshesView(self.scene, self.name("meshes"), robot, self.chain.bodies) if robot.meshes else None
         )
         if self.meshes is not None:
             self.chain.links.visible = False
@@ -296,9 +296,7 @@ class RobotDebugView(RobotView):
             labels.append(text.screw_label(f"{name} (body)" if body else name, d.omega[i], d.q[i], mark))
         self.chain.set_labels(labels)
         self.chain.set_highlight({i: DEPENDENT for i in dependent} | {i: LINT_ERROR for i in self.error_joints})
-        super().draw(state)
-        if self.meshes is not None:
-            self.meshes.update(state.chain.frames)
+        super().draw(state)  # the link meshes hang below the chain's bodies: they follow by themselves
         if self.reference_view is not None:
             self.put(self.reference_view.root, "visible", d.T_ref is not None)
             if d.T_ref is not None:

@@ -64,22 +64,24 @@ def vec(v) -> str:
     return "(" + ", ".join(num(float(x)) for x in np.ravel(v)) + ")"
 
 
-_SPEED_LUT = None
+def _speed_table(steps: int = 1024) -> np.ndarray:
+    """The colour map sampled at steps + 1 equal steps (exact at its stops when steps is a multiple of 4)."""
+    x = np.linspace(0.0, len(_STOPS) - 1, steps + 1)
+    i = np.minimum(np.floor(x).astype(int), len(_STOPS) - 2)
+    f = (x - i)[:, None]
+    return np.round(_STOPS[i] * (1 - f) + _STOPS[i + 1] * f).astype(np.uint8)
+
+
+_SPEED_LUT = _speed_table()
 
 
 def speed_colors(speed: np.ndarray) -> np.ndarray:
-    """(N, 3) uint8 colours for speeds, scaled to the largest one: the colour map sampled at 1024 equal
-    steps (exact at its stops), looked up."""
-    global _SPEED_LUT
-    if _SPEED_LUT is None:
-        x = np.linspace(0.0, len(_STOPS) - 1, 1025)
-        i = np.minimum(np.floor(x).astype(int), len(_STOPS) - 2)
-        f = (x - i)[:, None]
-        _SPEED_LUT = np.round(_STOPS[i] * (1 - f) + _STOPS[i + 1] * f).astype(np.uint8)
+    """(N, 3) uint8 colours for speeds, scaled to the largest one, looked up in _SPEED_LUT."""
     speed = np.asarray(speed, dtype=float)
     top = float(speed.max(initial=0.0))
-    k = 1024.0 / top if top > 0 else 0.0
-    return _SPEED_LUT[np.clip(np.rint(speed * k), 0, 1024).astype(np.intp)]
+    steps = len(_SPEED_LUT) - 1
+    k = steps / top if top > 0 else 0.0
+    return _SPEED_LUT[np.clip(np.rint(speed * k), 0, steps).astype(np.intp)]
 
 
 def wxyz(R: np.ndarray) -> np.ndarray:
