@@ -16,8 +16,10 @@ from typing import NamedTuple
 import numpy as np
 
 from .._checks import as_array
+from ..geometry import nearest_axis_point
 from ..kinematics import _columns, _exps, _prefixes, _screws
-from ..screws import transform_twist
+from ..screws import screw_axis, transform_twist
+from ..so3 import _cross
 
 _I4 = np.eye(4)
 
@@ -70,9 +72,7 @@ def configuration(robot, theta) -> Configuration:
     _columns(table, P[:n, None], J)
     J = J[0]
     T = frames[n]
-    w, v = J[:3], J[3:]
-    p = T[:3, 3, None]
-    J_v = v - np.stack([p[1] * w[2] - p[2] * w[1], p[2] * w[0] - p[0] * w[2], p[0] * w[1] - p[1] * w[0]])
+    J_v = J[3:] - _cross(T[:3, 3], J[:3].T).T  # rows 3–5 of tool_jacobian(J, T): v_i − p × ω_i
     lam, R = np.linalg.eigh(J_v @ J_v.T)
     if np.linalg.det(R) < 0:
         R[:, 0] = -R[:, 0]
@@ -85,15 +85,12 @@ def axis_points(robot) -> np.ndarray:
     itself for a pure translation), in link frame i's coordinates. frames(θ)[i] maps it to the point of
     S_i(θ)'s axis nearest that frame's origin at θ: the motion carrying frame i carries the axis too."""
     n = robot.dof
-    F = robot.link_frames[:n]
-    origin = F[:, :3, 3]
     if n == 0:
         return np.zeros((0, 3))
-    w, v = robot.screws[:, :3], robot.screws[:, 3:]
-    nw = np.linalg.norm(w, axis=-1)
-    turning = nw > 1e-12 * np.linalg.norm(robot.screws, axis=-1)
+    F = robot.link_frames[:n]
+    origin = F[:, :3, 3]
+    axes = screw_axis(robot.screws)
+    turning = ~np.isinf(axes.pitch)
     q = origin.copy()
-    d = w[turning] / nw[turning, None]
-    p = np.cross(w[turning], v[turning]) / (nw[turning, None] ** 2)  # the axis point nearest the space origin
-    q[turning] = p + np.sum((origin[turning] - p) * d, axis=-1, keepdims=True) * d
+    q[turning] = nearest_axis_point(axes.point[turning], axes.direction[turning], origin[turning])
     return np.einsum("nji,nj->ni", F[:, :3, :3], q - origin)  # Rᵀ(q − o)

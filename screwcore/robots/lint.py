@@ -166,12 +166,18 @@ def _rank(A: np.ndarray, tol: float) -> int:
     return int((s > tol).sum())
 
 
+def _unit_columns(J: np.ndarray, tol: float) -> tuple[np.ndarray, list[int]]:
+    """J with every column scaled to unit length, and the indices of the columns shorter than tol (left as
+    they are: zero twists)."""
+    norms = np.linalg.norm(J, axis=0)
+    short = norms < tol
+    return J / np.where(short, 1.0, norms), np.flatnonzero(short).tolist()
+
+
 def dependent_groups(J: np.ndarray, tol: float = RANK_TOL, max_joints: int = 12) -> list[list[int]]:
     """Minimal linearly dependent sets of columns of J (6, n) (columns scaled to unit length first).
     For n > max_joints, the support of the null space (or of the rank-deficient part) as one group."""
-    norms = np.linalg.norm(J, axis=0)
-    zero = [i for i in range(J.shape[1]) if norms[i] < tol]
-    Jn = J / np.where(norms < tol, 1.0, norms)
+    Jn, zero = _unit_columns(J, tol)
     n = J.shape[1]
     if n > max_joints:
         _, s, vt = np.linalg.svd(Jn)

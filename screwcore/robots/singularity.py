@@ -14,7 +14,7 @@ from itertools import combinations
 
 import numpy as np
 
-from .lint import RANK_TOL, SingularityReport, _explanations, _rank, dependent_groups
+from .lint import RANK_TOL, SingularityReport, _explanations, _rank, _unit_columns, dependent_groups
 
 
 def dependent_groups_batched(
@@ -28,9 +28,7 @@ def dependent_groups_batched(
     n = J.shape[1]
     if n > max_joints:
         return dependent_groups(J, tol, max_joints)
-    norms = np.linalg.norm(J, axis=0)
-    zero = [i for i in range(n) if norms[i] < tol]
-    Jn = J / np.where(norms < tol, 1.0, norms)
+    Jn, zero = _unit_columns(J, tol)
     groups = [[i] for i in zero]
     rank_all = _rank(Jn, tol) if rank is None else rank
     live = [i for i in range(n) if i not in zero]
@@ -67,8 +65,7 @@ def singularity_report_from_jacobian(robot, J, tol: float = RANK_TOL, singular_v
     if J.shape != (6, n):
         raise ValueError(f"J must have shape (6, {n}) for robot {robot.name!r}, got {J.shape}")
     full = min(6, n)
-    norms = np.linalg.norm(J, axis=0)
-    Jn = J / np.where(norms < tol, 1.0, norms)
+    Jn, _ = _unit_columns(J, tol)
     s = np.linalg.svd(J, compute_uv=False) if singular_values is None else np.asarray(singular_values, dtype=float)
     sigma_min = float(s[full - 1]) if full else 0.0
     rank = _rank(Jn, tol)
