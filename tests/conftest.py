@@ -6,10 +6,13 @@ independently of assets/robots/ur5.yaml.
 
 from __future__ import annotations
 
+import contextlib
+import io
 import os
 
 import numpy as np
 import pytest
+import viser
 from hypothesis import HealthCheck, settings
 
 from app.server import App
@@ -46,6 +49,16 @@ def ur5():
 @pytest.fixture
 def rng():
     return np.random.default_rng(12345)
+
+
+@pytest.fixture(scope="module")
+def server():
+    """A bare ViserServer on a free port (its banner silenced), one per test module."""
+    with contextlib.redirect_stdout(io.StringIO()):
+        s = viser.ViserServer(host="127.0.0.1", port=0, verbose=False)
+    yield s
+    with contextlib.redirect_stdout(io.StringIO()):
+        s.stop()
 
 
 @pytest.fixture

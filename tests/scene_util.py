@@ -8,16 +8,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-
-def quat_matrix(q) -> np.ndarray:
-    w, x, y, z = np.asarray(q, dtype=float)
-    return np.array(
-        [
-            [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-            [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-            [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
-        ]
-    )
+from tests.screw_strategies import quat_matrix
 
 
 def pose(handle) -> np.ndarray:

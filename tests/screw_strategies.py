@@ -24,20 +24,21 @@ def angles():
     return st.one_of(st.sampled_from(SPECIAL_ANGLES), st.floats(0.0, math.pi))
 
 
+def quat_matrix(q) -> np.ndarray:
+    """R of a unit quaternion (w, x, y, z), written out (an independent construction from Rodrigues)."""
+    w, x, y, z = np.asarray(q, dtype=float)
+    return np.array(
+        [
+            [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+            [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+            [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
+        ]
+    )
+
+
 def rotations():
-    """Rotation matrices from unit quaternions (an independent construction from Rodrigues)."""
-
-    def from_quat(q):
-        w, x, y, z = q / np.linalg.norm(q)
-        return np.array(
-            [
-                [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-                [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-                [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
-            ]
-        )
-
-    return vec(4, 1.0).filter(lambda q: np.linalg.norm(q) > 1e-2).map(from_quat)
+    """Rotation matrices from unit quaternions."""
+    return vec(4, 1.0).filter(lambda q: np.linalg.norm(q) > 1e-2).map(lambda q: quat_matrix(q / np.linalg.norm(q)))
 
 
 def transforms():

@@ -9,19 +9,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from app.primitives import style
-
-
-def matrix(q) -> np.ndarray:
-    """R of a unit quaternion (w, x, y, z), written out."""
-    w, x, y, z = q
-    return np.array(
-        [
-            [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-            [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-            [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
-        ]
-    )
-
+from tests.screw_strategies import quat_matrix as matrix
 
 unit_quaternion = st.lists(st.floats(-1, 1), min_size=4, max_size=4).filter(lambda v: np.linalg.norm(v) > 1e-3)
 
@@ -47,24 +35,18 @@ def test_wxyz_half_turns_identity_and_shapes():
     assert style.wxyz(np.tile(np.eye(3), (2, 3, 1, 1))).shape == (2, 3, 4)
 
 
-def test_assigner_poses_like_the_viser_setters():
+def test_assigner_poses_like_the_viser_setters(server):
     """put(handle, "position"/"wxyz", v) stores v on the node as the setter would, and leaves it alone for a
     change np.allclose calls equal (as the setter does)."""
-    import viser
-
-    server = viser.ViserServer(host="127.0.0.1", port=0, verbose=False)
-    try:
-        frame = server.scene.add_frame("/f")
-        put = style.Assigner()
-        put(frame, "position", np.array([1.0, 2.0, 3.0]))
-        put(frame, "wxyz", (0.0, 1.0, 0.0, 0.0))
-        assert np.allclose(frame.position, (1, 2, 3)) and np.allclose(frame.wxyz, (0, 1, 0, 0))
-        put(frame, "position", np.array([1.0, 2.0, 3.0 + 1e-9]))
-        assert frame.position[2] == 3.0
-        put(frame, "position", (1.0, 2.0, 3.5))
-        assert np.allclose(frame.position, (1, 2, 3.5))
-        frame.remove()
-        with pytest.raises(RuntimeError):  # a removed node: viser's own setter and its error
-            put(frame, "position", (0.0, 0.0, 0.0))
-    finally:
-        server.stop()
+    frame = server.scene.add_frame("/f")
+    put = style.Assigner()
+    put(frame, "position", np.array([1.0, 2.0, 3.0]))
+    put(frame, "wxyz", (0.0, 1.0, 0.0, 0.0))
+    assert np.allclose(frame.position, (1, 2, 3)) and np.allclose(frame.wxyz, (0, 1, 0, 0))
+    put(frame, "position", np.array([1.0, 2.0, 3.0 + 1e-9]))
+    assert frame.position[2] == 3.0
+    put(frame, "position", (1.0, 2.0, 3.5))
+    assert np.allclose(frame.position, (1, 2, 3.5))
+    frame.remove()
+    with pytest.raises(RuntimeError):  # a removed node: viser's own setter and its error
+        put(frame, "position", (0.0, 0.0, 0.0))

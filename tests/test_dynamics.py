@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
-from screw_strategies import joint_screws, vec
+from screw_strategies import joint_screws, quat_matrix, vec
 
 import screwcore as sc
 
@@ -27,14 +27,7 @@ G0 = np.array([0.0, 0.0, -9.81])
 
 def _rotation(rng):
     q = rng.normal(size=4)
-    w, x, y, z = q / np.linalg.norm(q)
-    return np.array(
-        [
-            [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-            [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-            [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
-        ]
-    )
+    return quat_matrix(q / np.linalg.norm(q))
 
 
 def _transform(rng, reach=0.6):

@@ -5,15 +5,12 @@ A new lesson file in lessons/course/ is picked up here without any edit.
 
 from __future__ import annotations
 
-import contextlib
 import dataclasses
 import hashlib
-import io
 import re
 
 import numpy as np
 import pytest
-import viser
 
 from lessons import catalog, mathtext
 from lessons.exercise import Exercise, Feedback
@@ -26,15 +23,6 @@ DRAWS = 6  # random parameter draws per exercise
 
 def _ids(x):
     return x.id if isinstance(x, type) else None
-
-
-@pytest.fixture(scope="module")
-def server():
-    with contextlib.redirect_stdout(io.StringIO()):
-        s = viser.ViserServer(host="127.0.0.1", port=0, verbose=False)
-    yield s
-    with contextlib.redirect_stdout(io.StringIO()):
-        s.stop()
 
 
 def test_course_starts_with_the_first_four_lessons_in_order():

@@ -9,13 +9,10 @@ equals the wrench drawn, and the falling arm keeps its energy (without damping) 
 
 from __future__ import annotations
 
-import contextlib
-import io
 import math
 
 import numpy as np
 import pytest
-import viser
 
 from lessons.course import l14_rigid_body_dynamics as l14
 from lessons.course import l15_chain_dynamics as l15
@@ -115,15 +112,6 @@ def test_lesson_15_example_numbers():
     np.testing.assert_allclose(l15.GravityTorque().answer(p), [44.145, 19.62, 4.905], atol=1e-9)
     M = _mass_matrix(p)
     assert M[2, 2] == pytest.approx(1 / 3) and M[0, 0] == pytest.approx(9.0)
-
-
-@pytest.fixture(scope="module")
-def server():
-    with contextlib.redirect_stdout(io.StringIO()):
-        s = viser.ViserServer(host="127.0.0.1", port=0, verbose=False)
-    yield s
-    with contextlib.redirect_stdout(io.StringIO()):
-        s.stop()
 
 
 def test_scene_14_wrench_is_the_rate_of_the_fixed_frame_momentum(server):
