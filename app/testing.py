@@ -7,13 +7,23 @@ first (viser only then calls on_client_connect), and reads (and counts) whatever
 from __future__ import annotations
 
 import asyncio
+import contextlib
+import os
+import shutil
+import socket
+import subprocess
+import sys
 import threading
 import time
+import urllib.request
+from pathlib import Path
 
 import msgspec
 import viser
 import websockets
 from websockets.asyncio.client import connect
+
+ROOT = Path(__file__).resolve().parent.parent
 
 CAMERA = {
     "type": "ViewerCameraMessage",
@@ -108,3 +118,56 @@ def wait_for(predicate, timeout: float = 10.0, interval: float = 0.01):
             return value
         time.sleep(interval)
     raise TimeoutError("condition not met in time")
+
+
+# -- the app as a subprocess, as a user starts it (the browser test and the app benchmark) --------------------
+def app_command(*args: str) -> list[str]:
+    """`screwlab ARGS` as a user types it, or `python3 -m app.cli ARGS` when the console script is absent."""
+    exe = shutil.which("screwlab")
+    return [exe, *args] if exe else [sys.executable, "-m", "app.cli", *args]
+
+
+def free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+@contextlib.contextmanager
+def serving(*args: str, timeout: float = 120):
+    """Run `screwlab ARGS --port P` as a user would (output to a log file) until its page answers on
+    127.0.0.1:P; yield (url, process); stop it."""
+    port = free_port()
+    log = open(os.path.join(os.environ.get("TMPDIR", "/tmp"), f"screwlab_app_{port}.log"), "w+")  # noqa: SIM115
+    proc = subprocess.Popen(
+        [*app_command(*args), "--port", str(port)],
+        cwd=ROOT,
+        stdout=log,
+        stderr=subprocess.STDOUT,
+        env={**os.environ, "PYTHONUNBUFFERED": "1"},
+    )
+    url = f"http://127.0.0.1:{port}/"
+    try:
+        deadline = time.monotonic() + timeout
+        while True:
+            if proc.poll() is not None:
+                log.seek(0)
+                raise RuntimeError(f"`screwlab {' '.join(args)}` exited with {proc.returncode}:\n{log.read()[-3000:]}")
+            try:
+                with urllib.request.urlopen(url, timeout=2) as r:
+                    if r.status == 200:
+                        break
+            except OSError:
+                pass
+            if time.monotonic() > deadline:
+                raise RuntimeError(f"`screwlab {' '.join(args)}` did not answer on {url} within {timeout:.0f} s")
+            time.sleep(0.3)
+        yield url, proc
+    finally:
+        proc.terminate()
+        try:
+            proc.wait(15)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            proc.wait(15)
+        log.close()

@@ -20,12 +20,8 @@ from __future__ import annotations
 
 import asyncio
 import os
-import shutil
-import socket
-import subprocess
-import sys
 import time
-import urllib.request
+import urllib.parse
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -34,7 +30,8 @@ import numpy as np
 import viser
 import zstandard
 
-ROOT = Path(__file__).resolve().parent.parent
+from app.testing import serving
+
 UPDATES = 150
 WARMUP = 10
 QUIET_S = 0.08  # > 4 viser message windows (1/60 s each)
@@ -45,51 +42,6 @@ TARGETS = {"median_ms": 5.0, "p95_ms": 15.0, "kb": 40.0}
 FIELD_WORDS = ("field",)
 GENERIC_POSE = (-0.6, 1.1, -0.5, 0.8, 0.3)  # joints 2.. for the second sweep (the UR5 at θ = 0 is singular)
 RATE_WORDS = ("rate", "θ̇", "dot", "speed", "velocity")
-
-
-def app_command(*args: str) -> list[str]:
-    """`screwlab ARGS` as a user types it, or `python3 -m app.cli ARGS` when the console script is absent."""
-    exe = shutil.which("screwlab")
-    return [exe, *args] if exe else [sys.executable, "-m", "app.cli", *args]
-
-
-def free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
-def start_app(args: list[str], port: int, timeout: float = START_TIMEOUT_S) -> subprocess.Popen:
-    """Start the app (output to a log file) and wait until its page answers on 127.0.0.1:port."""
-    log = open(os.path.join(os.environ.get("TMPDIR", "/tmp"), f"screwlab_bench_{port}.log"), "w")  # noqa: SIM115
-    proc = subprocess.Popen(
-        [*app_command(*args), "--host", "127.0.0.1", "--port", str(port)],
-        cwd=ROOT,
-        stdout=log,
-        stderr=subprocess.STDOUT,
-        env={**os.environ, "PYTHONUNBUFFERED": "1"},
-    )
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        if proc.poll() is not None:
-            raise RuntimeError(f"the app exited with code {proc.returncode}; see {log.name}")
-        try:
-            with urllib.request.urlopen(f"http://127.0.0.1:{port}/", timeout=2) as r:
-                if r.status == 200:
-                    return proc
-        except OSError:
-            time.sleep(0.3)
-    proc.kill()
-    raise RuntimeError(f"the app did not answer on port {port} within {timeout:.0f} s; see {log.name}")
-
-
-def stop_app(proc: subprocess.Popen) -> None:
-    proc.terminate()
-    try:
-        proc.wait(10)
-    except subprocess.TimeoutExpired:
-        proc.kill()
-        proc.wait(10)
 
 
 def decode_frame(frame: bytes) -> tuple[dict, list[memoryview]]:
@@ -303,12 +255,9 @@ async def sweep_joint(c: Client, joint: dict, updates: int, pid: int | None) -> 
 
 
 def measure(updates: int = UPDATES) -> dict:
-    port = free_port()
-    proc = start_app(["robot", "ur5"], port)
-    try:
+    with serving("robot", "ur5", timeout=START_TIMEOUT_S) as (url, proc):
+        port = urllib.parse.urlparse(url).port
         return asyncio.run(asyncio.wait_for(drive(port, updates, proc.pid), timeout=600))
-    finally:
-        stop_app(proc)
 
 
 def table():

@@ -10,17 +10,14 @@ controls listen: a picture change after the key presses then comes from the slid
 from __future__ import annotations
 
 import base64
-import contextlib
-import os
 import shutil
-import socket
 import subprocess
-import sys
 import time
-import urllib.request
 from pathlib import Path
 
 import numpy as np
+
+from app.testing import app_command
 
 ROOT = Path(__file__).resolve().parent.parent
 CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
@@ -83,59 +80,8 @@ READ_CANVAS = """
 SAMPLE = (320, 200)
 
 
-def app_command(*args: str) -> list[str]:
-    """`screwlab ARGS` as a user types it, or `python3 -m app.cli ARGS` when the console script is absent."""
-    exe = shutil.which("screwlab")
-    return [exe, *args] if exe else [sys.executable, "-m", "app.cli", *args]
-
-
 def run_app(*args: str, timeout: float = 120) -> subprocess.CompletedProcess:
     return subprocess.run(app_command(*args), cwd=ROOT, capture_output=True, text=True, timeout=timeout)
-
-
-def free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
-@contextlib.contextmanager
-def serving(*args: str, timeout: float = 120):
-    """Run `screwlab ARGS --port P` until its page answers on 127.0.0.1:P; yield (url, process); stop it."""
-    port = free_port()
-    log = open(os.path.join(os.environ.get("TMPDIR", "/tmp"), f"screwlab_browser_{port}.log"), "w+")  # noqa: SIM115
-    proc = subprocess.Popen(
-        [*app_command(*args), "--port", str(port)],
-        cwd=ROOT,
-        stdout=log,
-        stderr=subprocess.STDOUT,
-        env={**os.environ, "PYTHONUNBUFFERED": "1"},
-    )
-    url = f"http://127.0.0.1:{port}/"
-    try:
-        deadline = time.monotonic() + timeout
-        while True:
-            if proc.poll() is not None:
-                log.seek(0)
-                raise RuntimeError(f"`screwlab {' '.join(args)}` exited with {proc.returncode}:\n{log.read()[-3000:]}")
-            try:
-                with urllib.request.urlopen(url, timeout=2) as r:
-                    if r.status == 200:
-                        break
-            except OSError:
-                pass
-            if time.monotonic() > deadline:
-                raise RuntimeError(f"`screwlab {' '.join(args)}` did not answer on {url} within {timeout:.0f} s")
-            time.sleep(0.3)
-        yield url, proc
-    finally:
-        proc.terminate()
-        try:
-            proc.wait(15)
-        except subprocess.TimeoutExpired:
-            proc.kill()
-            proc.wait(15)
-        log.close()
 
 
 class Watch:

@@ -22,9 +22,10 @@ from browser_util import (
     changed_fraction,
     new_page,
     run_app,
-    serving,
     wait_stable,
 )
+
+from app.testing import serving
 
 pytestmark = pytest.mark.browser
 
