@@ -12,7 +12,7 @@ import numpy as np
 
 from ._checks import as_array, as_transform
 from .se3 import _compose
-from .so3 import _exp_so3, _log_so3, _series, rodrigues_coefficients
+from .so3 import _A_SERIES, _exp_so3, _log_so3, _series, rodrigues_coefficients
 
 
 def _qmul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -126,7 +126,7 @@ def _sinc_k(phi: np.ndarray):
     small = phi < 0.1
     safe = np.where(small, 1.0, phi)
     t2 = phi * phi
-    sinc = np.where(small, _series(t2, (1.0, -1 / 6, 1 / 120, -1 / 5040, 1 / 362880)), np.sin(safe) / safe)
+    sinc = np.where(small, _series(t2, _A_SERIES), np.sin(safe) / safe)
     k = np.where(
         small,
         _series(t2, (-1 / 3, 1 / 30, -1 / 840, 1 / 45360, -1 / 3991680)),

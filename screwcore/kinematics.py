@@ -277,7 +277,7 @@ class IKResult(NamedTuple):
     error: np.ndarray
 
 
-def _ik(fk_twist, T_target, theta0, eomg, ev, max_iterations, damping, max_step):
+def _ik(fk_twist, theta0, eomg, ev, max_iterations, damping, max_step):
     theta = theta0.copy()
     batch = theta.shape[:-1]
     done = np.zeros(batch, dtype=bool)
@@ -322,8 +322,7 @@ def ik_space(S, M, T_target, theta0, eomg=1e-10, ev=1e-10, max_iterations=100, d
         Vb = _error_twist(T, T_target)
         return _apply_adjoint(T[..., :3, :3], T[..., :3, 3], Vb), J
 
-    res = _ik(fk_twist, T_target, theta0, eomg, ev, max_iterations, damping, max_step)
-    return res
+    return _ik(fk_twist, theta0, eomg, ev, max_iterations, damping, max_step)
 
 
 def ik_body(B, M, T_target, theta0, eomg=1e-10, ev=1e-10, max_iterations=100, damping=1e-4, max_step=1.0):
@@ -335,7 +334,7 @@ def ik_body(B, M, T_target, theta0, eomg=1e-10, ev=1e-10, max_iterations=100, da
         T = fk_body(M, B, theta)
         return _error_twist(T, T_target), jacobian_body(B, theta)
 
-    return _ik(fk_twist, T_target, theta0, eomg, ev, max_iterations, damping, max_step)
+    return _ik(fk_twist, theta0, eomg, ev, max_iterations, damping, max_step)
 
 
 def _error_twist(T, T_target):

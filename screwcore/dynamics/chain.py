@@ -7,7 +7,7 @@ import numpy as np
 from .._checks import as_array, as_transform
 from ..kinematics import _joint_exps, _space_product
 from ..se3 import _adjoint, _compose
-from ..so3 import _skew
+from ..so3 import _skew, _unskew
 from ._kernel import Model
 
 
@@ -108,7 +108,7 @@ class Chain:
     def centers_of_mass(self) -> np.ndarray:
         """c_i (n, 3): each link's centre of mass in its own frame {i}, from G_i's block m[c]."""
         C = self.link_inertias[:, :3, 3:] / self.masses[:, None, None]
-        return 0.5 * np.stack([C[:, 2, 1] - C[:, 1, 2], C[:, 0, 2] - C[:, 2, 0], C[:, 1, 0] - C[:, 0, 1]], -1)
+        return _unskew(C)
 
     def frames(self, theta) -> np.ndarray:
         """Poses (..., n + 1, 4, 4) of the link frames {1}..{n} and the end-effector frame at θ."""

@@ -64,7 +64,6 @@ def configuration(robot, theta) -> Configuration:
     table = _screws(robot.screws, "screws")
     E = _exps(table, theta[None], n)  # (n, 1, 4, 4)
     P = _prefixes(E, n + 1)[:, 0]  # P[k] = E_1⋯E_k, P[0] = I
-    P[n] = P[n - 1] @ E[n - 1, 0]
     frames = np.empty((n + 1, 4, 4))
     np.matmul(P[1:], robot.link_frames[:n], out=frames[:n])
     frames[n] = P[n] @ robot.home

@@ -138,7 +138,7 @@ class Robot:
         )
 
 
-def axis_points(screws: np.ndarray) -> np.ndarray:
+def _chained_axis_points(screws: np.ndarray) -> np.ndarray:
     """A point on each joint axis at home: the one nearest the previous joint's point (origin first);
     prismatic joints (ω = 0) keep the previous point."""
     pts, prev = [], np.zeros(3)
@@ -157,9 +157,9 @@ def axis_points(screws: np.ndarray) -> np.ndarray:
 
 
 def frames_on_axes(screws: np.ndarray, home: np.ndarray) -> np.ndarray:
-    """link_frames for a model given only by screws: identity rotation at axis_points, then M."""
+    """link_frames for a model given only by screws: identity rotation at _chained_axis_points, then M."""
     n = screws.shape[0]
     F = np.tile(np.eye(4), (n + 1, 1, 1))
-    F[:n, :3, 3] = axis_points(screws)
+    F[:n, :3, 3] = _chained_axis_points(screws)
     F[n] = home
     return F
