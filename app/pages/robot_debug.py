@@ -17,7 +17,7 @@ import numpy as np
 
 import screwcore as sc
 from screwcore import geometry
-from screwcore.robots import RobotFileError, example_robots, lint, reference_error
+from screwcore.robots import RobotFileError, example_robots, lint, pose_error
 from screwcore.robots.configuration import axis_points
 from screwcore.robots.singularity import singularity_report_from_jacobian
 
@@ -280,7 +280,7 @@ class RobotDebugView(RobotView):
         if self.robot.reference_fk is not None:
             try:
                 state.T_ref = np.asarray(self.robot.reference_fk(c.theta), dtype=float).reshape(4, 4)
-                dp, dr = reference_error(self.robot, c.theta)
+                dp, dr = pose_error(self.robot.fk(c.theta), state.T_ref)  # = reference_error, one reference call
                 state.dp, state.dr = float(dp), float(dr)
             except Exception as exc:  # a reference that cannot be evaluated is reported, not fatal
                 state.reference_problem = f"the reference kinematics failed: {type(exc).__name__}: {exc}"

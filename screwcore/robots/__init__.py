@@ -2,7 +2,7 @@
 lint says what is wrong with the screws; singularity_report explains a singular configuration."""
 
 from .example_data import example_robots
-from .lint import Finding, SingularityReport, lint, lint_robot, reference_error, singularity_report
+from .lint import Finding, SingularityReport, lint, lint_robot, pose_error, reference_error, singularity_report
 from .loading import load_robot, shipped_robots
 from .model import Robot, RobotFileError
 
@@ -15,6 +15,7 @@ __all__ = [
     "lint",
     "lint_robot",
     "load_robot",
+    "pose_error",
     "reference_error",
     "shipped_robots",
     "singularity_report",

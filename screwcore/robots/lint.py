@@ -137,9 +137,14 @@ def reference_error(robot, theta) -> tuple[np.ndarray, np.ndarray]:
     robot.reference_fk(θ), over θ's batch; ValueError if the robot has no reference_fk."""
     if robot.reference_fk is None:
         raise ValueError(f"robot {robot.name!r} has no reference forward kinematics")
+    return pose_error(robot.fk(theta), robot.reference_fk(theta))
+
+
+def pose_error(T, T_ref) -> tuple[np.ndarray, np.ndarray]:
+    """(|p − p_ref| in m, |log(Rᵀ R_ref)| in rad) between poses T and T_ref (..., 4, 4)."""
     from ..so3 import log_so3
 
-    T, T_ref = robot.fk(theta), np.asarray(robot.reference_fk(theta))
+    T, T_ref = np.asarray(T), np.asarray(T_ref)
     dp = np.linalg.norm(T[..., :3, 3] - T_ref[..., :3, 3], axis=-1)
     R = np.swapaxes(T[..., :3, :3], -1, -2) @ T_ref[..., :3, :3]
     return dp, np.linalg.norm(log_so3(R), axis=-1)
