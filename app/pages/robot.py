@@ -28,12 +28,11 @@ def slider_limits(robot: sc.Robot, i: int) -> tuple[float, float]:
 class RobotState:
     """One θ, θ̇: the chain (ChainState) and the end-effector twist V_s = J_s θ̇ (None when zero)."""
 
-    def __init__(self, chain: ChainState, rates: np.ndarray, V_s: np.ndarray | None, field=None):
+    def __init__(self, chain: ChainState, V_s: np.ndarray | None, field=None):
         self.chain = chain
-        self.rates = rates
         self.V_s = V_s
-        self.axis = sc.screw_axis(V_s) if V_s is not None else None
-        self.field = field  # VelocityFieldView.compute(...) when the field is shown
+        self.field = field  # VelocityFieldView.compute(...) when the field is shown; it has V_s's axis
+        self.axis = field.axis if field is not None else (sc.screw_axis(V_s) if V_s is not None else None)
 
 
 @register_page
@@ -66,7 +65,6 @@ class RobotView(Page):
         rates0 = np.full(n, 0.5) if rates is None else np.asarray(rates, dtype=float)
         self.build_gui(theta0, rates0, field_density)
         self.build_scene(field_density)
-        self.state: RobotState | None = None
         self.put = style.Assigner()
         self.connect()
         with self.lock:
@@ -159,22 +157,20 @@ class RobotView(Page):
     def compute(self) -> RobotState:
         """Everything from screwcore for the sliders' current values (draws nothing)."""
         chain = chain_state(self.robot, self.theta, body=self.chain.mode == "body")
-        rates = self.rates
-        V = geometry.twist_from_rates(chain.J_s, rates)
+        V = geometry.twist_from_rates(chain.J_s, self.rates)
         if not np.any(np.abs(V) > 1e-12):
-            return RobotState(chain, rates, None)
+            return RobotState(chain, None)
         field = None
         if self.show_field.value:
             field = self.field.compute(
                 V, near=chain.T[:3, 3], extent=self.field_extent.value, density=int(self.field_density.value)
             )
-        return RobotState(chain, rates, V, field)
+        return RobotState(chain, V, field)
 
     def update(self) -> None:
         state = self.compute()
         with style.atomic(self.scene):
             self.draw(state)
-        self.state = state
         self.show_readout(state)
 
     def draw(self, state: RobotState) -> None:
@@ -182,10 +178,10 @@ class RobotView(Page):
         moving = state.V_s is not None
         self.put(self.twist_axis.root, "visible", moving and self.show_twist_axis.value)
         self.put(self.field.root, "visible", moving and self.show_field.value)
-        if moving:
+        if moving and self.show_twist_axis.value:
             self.twist_axis.update(state.axis, anchor=state.chain.T[:3, 3])
-            if state.field is not None:
-                self.field.draw(state.field)
+        if moving and state.field is not None:
+            self.field.draw(state.field)
 
     def update_layers(self) -> None:
         self.chain.screws_visible = self.show_screws.value

@@ -37,11 +37,6 @@ class ChainState:
         return sc.screw_axis(self.J_s.T)
 
     @cached_property
-    def body_axes(self) -> sc.ScrewAxis | None:
-        """screw_axis of the columns of J_b (in end-effector coordinates)."""
-        return None if self.J_b is None else sc.screw_axis(self.J_b.T)
-
-    @cached_property
     def screws(self) -> sc.Manipulability:
         """manipulability(J_s): joint-screw dependence."""
         return sc.manipulability(self.J_s)
@@ -173,7 +168,6 @@ class ChainView:
             cast_shadow=False,
         )
         self.mode = "space"
-        self.state: ChainState | None = None
         self.highlight: dict[int, tuple[int, int, int]] = {}
         self.put = style.Assigner()
         self.set_mode(screws)
@@ -246,4 +240,3 @@ class ChainView:
         )
         scale = tuple(float(x) for x in np.maximum(radii * self.ellipsoid_scale, 1e-4))
         put.props(self.ellipsoid, wxyz=q[-1], scale=scale)
-        self.state = s
