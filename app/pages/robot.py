@@ -138,7 +138,7 @@ class RobotView(Page):
         for s in self.joint_sliders + self.rate_sliders:
             self.on(s, lambda _: self.update(), on_loop=True)
         self.on(self.zero, lambda _: self.go_home())
-        self.on(self.screw_frame, lambda _: self.chain.set_mode(self.screw_frame.value))
+        self.on(self.screw_frame, lambda _: self.set_screw_frame())
         for c in (self.show_screws, self.show_ellipsoid, self.show_twist_axis, self.show_field):
             self.on(c, lambda _: self.update_layers())
         self.on(self.field_extent, lambda _: self.update(), on_loop=True)
@@ -182,6 +182,9 @@ class RobotView(Page):
             self.twist_axis.update(state.axis, anchor=state.chain.T[:3, 3])
         if moving and state.field is not None:
             self.field.draw(state.field)
+
+    def set_screw_frame(self) -> None:
+        self.chain.set_mode(self.screw_frame.value)
 
     def update_layers(self) -> None:
         self.chain.screws_visible = self.show_screws.value

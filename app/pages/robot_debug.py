@@ -132,7 +132,6 @@ class RobotDebugView(RobotView):
     def connect(self) -> None:
         super().connect()
         self.upload.on_upload(self.guard(lambda _: self.load_uploaded(), title="Could not load the uploaded file"))
-        self.on(self.screw_frame, lambda _: self.set_screw_frame())
         self.on(self.edit_joint, lambda _: self.show_edited_joint())
         self.on(self.edit_apply, lambda _: self.apply_edit())
         self.on(self.edit_revert, lambda _: self.revert_edit())
@@ -255,7 +254,7 @@ class RobotDebugView(RobotView):
             self.reopen(self.original, theta=self.theta, rates=self.rates)
 
     def set_screw_frame(self) -> None:
-        self.chain.set_mode(self.screw_frame.value)
+        super().set_screw_frame()
         self.update()  # the labels' ω and q in the new frame
 
     # -- computing and drawing -------------------------------------------------------------------------
