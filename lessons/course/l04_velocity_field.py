@@ -13,6 +13,7 @@ from lessons import views
 from lessons.exercise import Exercise
 from lessons.latexfmt import num, vec
 from lessons.lesson import Lesson
+from screwcore import geometry
 
 V_LABELS = ("v_{P,x}", "v_{P,y}", "v_{P,z}")
 
@@ -122,14 +123,6 @@ class OriginFromPoint(Exercise):
         )
 
 
-def _frame_about(direction: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Two unit vectors completing `direction` to a right-handed orthonormal frame."""
-    a = np.array([1.0, 0.0, 0.0]) if abs(direction[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
-    e1 = np.cross(direction, a)
-    e1 /= np.linalg.norm(e1)
-    return e1, np.cross(direction, e1)
-
-
 class VelocityField(Lesson):
     id = "velocity-field"
     number = 4
@@ -183,7 +176,8 @@ a grid aligned with the axis (coloured by speed). Change the pitch to tilt every
 
     def sample_points(self, q: np.ndarray, s: np.ndarray) -> np.ndarray:
         kind = self.samples.value
-        e1, e2 = _frame_about(s)
+        T = geometry.axis_frame(q, s)  # columns x, y, z = s: (y, −x) completes s to a right-handed frame
+        e1, e2 = T[:3, 1], -T[:3, 0]
         if kind == "cylinder":
             phi = np.linspace(0.0, 2 * math.pi, 12, endpoint=False)
             heights = np.linspace(-1.5, 1.5, 4)

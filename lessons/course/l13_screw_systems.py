@@ -131,8 +131,7 @@ class CylindroidMember(Exercise):
         return {"ha": ha, "hb": ha + rp.choice(rng, [0.5, 1.0, 2.0]), "phi": rp.choice(rng, PHIS)}
 
     def twist(self, p) -> np.ndarray:
-        Va = sc.twist_from_screw([0.0, 0.0, 0.0], [1.0, 0.0, 0.0], p["ha"], 1.0)
-        Vb = sc.twist_from_screw([0.0, 0.0, 0.0], [0.0, 1.0, 0.0], p["hb"], 1.0)
+        Va, Vb = _perpendicular_pair(0.0, p["ha"], p["hb"])
         phi = math.radians(p["phi"])
         return math.cos(phi) * Va + math.sin(phi) * Vb
 

@@ -99,7 +99,7 @@ class Momentum(Exercise):
 
     def solution(self, p):
         w, v, c = p["V"][:3], p["V"][3:], p["c"]
-        vc = v + np.cross(w, c)
+        vc = sc.point_velocity(p["V"], c)
         P = self.answer(p)
         return (
             f"$v_c = {vec(v)} + {vec(w)}\\times{vec(c)} = {vec(vc)}$, $l = {vec(P[3:])}$; "
