@@ -1,5 +1,6 @@
-"""Shared pieces of lessons 5–8 (the exponential, POE, adjoint and Jacobian lessons): angles written
-as multiples of π, the planar 3R arm for any link lengths, and the DH tables beside the POE models."""
+"""Shared pieces of the lessons: poses built from a few numbers (a translation, a yaw, a yaw and a tilt, a
+screw motion), angles written as multiples of π, the planar 3R arm for any link lengths, and the DH tables
+beside the POE models."""
 
 from __future__ import annotations
 
@@ -14,6 +15,34 @@ from screwcore.robots.dh import DHTable
 Z = np.array([0.0, 0.0, 1.0])
 QUARTERS = (0.0, math.pi / 2, -math.pi / 2, math.pi)
 UR5_SCALE = 3.0  # the UR5 (under 1 m) is drawn enlarged to be seen beside the 3 m planar arm
+
+
+def translation(p) -> np.ndarray:
+    """The pose with origin p and the space frame's axes."""
+    T = np.eye(4)
+    T[:3, 3] = p
+    return T
+
+
+def yaw_pose(yaw_deg: float, p) -> np.ndarray:
+    """The pose turned by yaw_deg degrees about z, with origin p."""
+    T = translation(p)
+    T[:3, :3] = sc.exp_so3(np.array([0.0, 0.0, math.radians(yaw_deg)]))
+    return T
+
+
+def yaw_tilt_pose(yaw_deg: float, tilt_deg: float, p) -> np.ndarray:
+    """The pose R_z(yaw) R_x(tilt) with origin p (degrees)."""
+    yaw, tilt = math.radians(yaw_deg), math.radians(tilt_deg)
+    T = translation(p)
+    T[:3, :3] = sc.exp_so3(np.array([0.0, 0.0, yaw])) @ sc.exp_so3(np.array([tilt, 0.0, 0.0]))
+    return T
+
+
+def screw_pose(s, q, angle, slide) -> np.ndarray:
+    """The pose reached by turning `angle` about the axis (q, s) and sliding `slide` along it."""
+    h = slide / angle
+    return sc.exp_se3(sc.twist_from_screw(q, s, h, angle))
 
 
 def angle_tex(theta: float) -> str:

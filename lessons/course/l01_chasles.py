@@ -10,17 +10,12 @@ import screwcore as sc
 from app.primitives import FrameView, ScrewAxisView
 from lessons import params as rp
 from lessons import views
+from lessons.course._kinematics import screw_pose, yaw_tilt_pose
 from lessons.exercise import Exercise
 from lessons.latexfmt import TWIST, XYZ, mat, num, vec
 from lessons.lesson import Lesson
 
 ANGLES = (math.pi / 2, math.pi / 3, 2 * math.pi / 3, math.pi / 4, math.pi / 6)
-
-
-def screw_pose(s, q, angle, slide) -> np.ndarray:
-    """The pose reached by turning `angle` about the axis (q, s) and sliding `slide` along it."""
-    h = slide / angle
-    return sc.exp_se3(sc.twist_from_screw(q, s, h, angle))
 
 
 def _pose_params(rng) -> dict:
@@ -182,11 +177,7 @@ as a green arrow, a direction only), and the grey curve is the helix traced by t
         self.start.update(self.T0)
 
     def goal_pose(self) -> np.ndarray:
-        yaw, tilt = math.radians(self.yaw.value), math.radians(self.tilt.value)
-        R = sc.exp_so3(np.array([0.0, 0.0, yaw])) @ sc.exp_so3(np.array([tilt, 0.0, 0.0]))
-        T = np.eye(4)
-        T[:3, :3], T[:3, 3] = R, (self.x.value, self.y.value, self.z.value)
-        return T
+        return yaw_tilt_pose(self.yaw.value, self.tilt.value, (self.x.value, self.y.value, self.z.value))
 
     def update(self):
         T1 = self.goal_pose()

@@ -10,7 +10,7 @@ import screwcore as sc
 from app.primitives import ChainView, WrenchView
 from lessons import params as rp
 from lessons import views
-from lessons.course._kinematics import QUARTERS, UR5_SCALE, angles_tex, planar_3r
+from lessons.course._kinematics import QUARTERS, UR5_SCALE, angles_tex, planar_3r, translation
 from lessons.exercise import Exercise
 from lessons.latexfmt import num, vec
 from lessons.lesson import Lesson
@@ -21,12 +21,6 @@ ROBOTS = {  # key: (robot name, drawing scale, m of force arrow per N, m of torq
     "UR5": ("ur5", UR5_SCALE, 0.05, 0.06),
 }
 TORQUE_COLORS = ((38, 110, 210), (220, 50, 47))  # τ ≥ 0, τ < 0
-
-
-def _translate(p) -> np.ndarray:
-    T = np.eye(4)
-    T[:3, 3] = p
-    return T
 
 
 def _arm(rng, turns=QUARTERS) -> dict:
@@ -146,7 +140,7 @@ class WrenchFromTorques(Exercise):
         planar = J[[2, 3, 4], :]  # the rows of J_s that meet (m_z, f_x, f_y); the other three are zero
         m_z, f_x, f_y = np.linalg.solve(planar.T, p["tau"])  # τ = J_sᵀ F_s
         F_s = np.array([0.0, 0.0, m_z, f_x, f_y, 0.0])
-        F_tool = sc.transform_wrench(_translate(-T[:3, 3]), F_s)  # moments about the tool origin
+        F_tool = sc.transform_wrench(translation(-T[:3, 3]), F_s)  # moments about the tool origin
         return np.array([F_tool[2], f_x, f_y])
 
     def hint(self, p):

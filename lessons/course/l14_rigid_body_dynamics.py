@@ -10,6 +10,7 @@ import screwcore as sc
 from app.primitives import ScrewAxisView, WrenchView
 from lessons import params as rp
 from lessons import views
+from lessons.course._kinematics import translation
 from lessons.exercise import Exercise
 from lessons.latexfmt import WRENCH, mat, num, vec
 from lessons.lesson import Lesson
@@ -249,8 +250,7 @@ and carries it back, as a check.
         N = sc.spatial_inertia(m, R @ Ic @ R.T, c)  # fixed-frame inertia at this instant
         P = sc.momentum(N, V)
         W = sc.body_wrench(N, V, np.zeros(6))  # steady spin: V̇ = 0, W = {V, NV}
-        T_cs = np.eye(4)
-        T_cs[:3, 3] = -c  # a frame at the centre of mass, axes parallel to the fixed ones
+        T_cs = translation(-c)  # a frame at the centre of mass, axes parallel to the fixed ones
         P_c, W_c = sc.transform_wrench(T_cs, P), sc.transform_wrench(T_cs, W)  # about the centre of mass
         N_b = sc.spatial_inertia(m, Ic)  # body frame: at the centre, box axes
         V_b = sc.transform_twist(sc.inv_se3(T), V)

@@ -10,6 +10,7 @@ import screwcore as sc
 from app.primitives import ChainView, WrenchView
 from lessons import params as rp
 from lessons import views
+from lessons.course._kinematics import translation
 from lessons.exercise import Exercise
 from lessons.latexfmt import mat, num, vec
 from lessons.lesson import Lesson
@@ -275,8 +276,7 @@ what is left is a pure reaction, reciprocal to $S_j$. With damping a couple $\ta
         line = ""
         if j < 3:
             F = terms.transmitted[j]
-            T_js = np.eye(4)
-            T_js[:3, 3] = -state.frames[j, :3, 3]  # a frame at joint j, fixed axes
+            T_js = translation(-state.frames[j, :3, 3])  # a frame at joint j, fixed axes
             F_j = np.where(np.abs(x := sc.transform_wrench(T_js, F)) > 1e-9, x, 0.0)
             self.wrench.update(np.where(np.abs(F) > 1e-9, F, 0.0), state.frames[j, :3, 3], F_j[3:], F_j[:3])
             line = (

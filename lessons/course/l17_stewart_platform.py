@@ -2,14 +2,13 @@
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 import screwcore as sc
 from app.primitives import FrameView, ScrewAxesView, ScrewAxisView, WrenchView
 from lessons import params as rp
 from lessons import views
+from lessons.course._kinematics import yaw_pose
 from lessons.exercise import Exercise
 from lessons.latexfmt import WRENCH, num, vec
 from lessons.lesson import Lesson
@@ -35,13 +34,6 @@ def _one_leg(b, p):
     return np.tile(b, (6, 1)), np.tile(p, (6, 1))
 
 
-def _pose(t, yaw_deg) -> np.ndarray:
-    T = np.eye(4)
-    T[:3, :3] = sc.exp_so3(np.array([0.0, 0.0, math.radians(yaw_deg)]))
-    T[:3, 3] = t
-    return T
-
-
 class LegLength(Exercise):
     key = "leg-length"
     title = "Inverse kinematics of one leg"
@@ -52,7 +44,7 @@ class LegLength(Exercise):
         d = _leg_vector(rng)  # the leg vector P - b, of integer length
         t = np.array([*rp.integers(rng, -1, 1, 2), d[2]])  # so that b lies on the base plane z = 0
         yaw = rp.choice(rng, [0.0, 90.0, 180.0, -90.0])
-        P = _pose(t, yaw)[:3, :3] @ p + t
+        P = yaw_pose(yaw, t)[:3, :3] @ p + t
         return {"p": p, "t": t, "yaw": yaw, "b": np.round(P - d, 12) + 0.0}
 
     def prompt(self, p):
@@ -63,13 +55,13 @@ class LegLength(Exercise):
         )
 
     def answer(self, p):
-        return np.float64(sc.leg_lengths(*_one_leg(p["b"], p["p"]), _pose(p["t"], p["yaw"]))[0])
+        return np.float64(sc.leg_lengths(*_one_leg(p["b"], p["p"]), yaw_pose(p["yaw"], p["t"]))[0])
 
     def hint(self, p):
         return r"The platform point sits at $P = Rp + t$ in the base frame; the leg length is $l = |P - b|$."
 
     def solution(self, p):
-        P = _pose(p["t"], p["yaw"])[:3, :3] @ p["p"] + p["t"]
+        P = yaw_pose(p["yaw"], p["t"])[:3, :3] @ p["p"] + p["t"]
         return f"$P = Rp + t = {vec(P)}$, $P - b = {vec(P - p['b'])}$, so $l = {num(self.answer(p))}$ m."
 
 

@@ -10,6 +10,7 @@ import screwcore as sc
 from app.primitives import ScrewAxisView
 from lessons import params as rp
 from lessons import views
+from lessons.course._kinematics import Z, screw_pose, translation, yaw_pose, yaw_tilt_pose
 from lessons.exercise import Exercise
 from lessons.latexfmt import XYZ, mat, num, vec
 from lessons.lesson import Lesson
@@ -20,23 +21,9 @@ BOX = (0.5, 0.3, 0.2)
 SIDE_BY_SIDE = 1.75  # m: half the gap between the two copies of the scene
 
 
-def _pose(angle_deg, p) -> np.ndarray:
-    T = np.eye(4)
-    T[:3, :3] = sc.exp_so3(np.array([0.0, 0.0, math.radians(angle_deg)]))
-    T[:3, 3] = p
-    return T
-
-
-def _translation(p) -> np.ndarray:
-    T = np.eye(4)
-    T[:3, 3] = p
-    return T
-
-
 def _screw_goal(p) -> np.ndarray:
     """T1: a turn by p['angle'] about the z-parallel axis through p['q'] with slide p['d'] along it, from T0 = I."""
-    theta = math.radians(p["angle"])
-    return sc.exp_se3(sc.twist_from_screw(p["q"], [0.0, 0.0, 1.0], p["d"] / theta, theta))
+    return screw_pose(Z, p["q"], math.radians(p["angle"]), p["d"])
 
 
 class DecoupledPoint(Exercise):
@@ -60,7 +47,7 @@ class DecoupledPoint(Exercise):
         )
 
     def answer(self, p):
-        return sc.decoupled_interp(_translation(p["p0"]), _pose(p["angle"], p["p1"]), p["s"])[:3, 3]
+        return sc.decoupled_interp(translation(p["p0"]), yaw_pose(p["angle"], p["p1"]), p["s"])[:3, 3]
 
     def hint(self, p):
         return r"Decoupled: $p(s) = (1 - s)\,p_0 + s\,p_1$, whatever the rotation does."
@@ -122,7 +109,7 @@ class DualQuaternion(Exercise):
         )
 
     def answer(self, p):
-        return sc.dualquat_from_se3(_pose(p["angle"], p["p"]))
+        return sc.dualquat_from_se3(yaw_pose(p["angle"], p["p"]))
 
     def hint(self, p):
         return (
@@ -179,7 +166,7 @@ ScLERP's screw axis. Press *play*, move the goal, then slide the frame origin al
 motion changes, the orange one does not. Choose *side by side* to separate the two.
 """
 
-    T0 = _pose(-30.0, [-1.0, -0.6, 0.0])
+    T0 = yaw_pose(-30.0, [-1.0, -0.6, 0.0])
 
     def build(self):
         self.layout = self.dropdown("layout", ("overlaid", "side by side"))
@@ -203,15 +190,11 @@ motion changes, the orange one does not. Choose *side by side* to separate the t
         self.axis = ScrewAxisView(self.scene, self.name("sclerp", "axis"), name="ScLERP screw", length=5.0)
 
     def goal_pose(self) -> np.ndarray:
-        yaw, tilt = math.radians(self.yaw.value), math.radians(self.tilt.value)
-        T = np.eye(4)
-        T[:3, :3] = sc.exp_so3(np.array([0.0, 0.0, yaw])) @ sc.exp_so3(np.array([tilt, 0.0, 0.0]))
-        T[:3, 3] = (self.x.value, self.y.value, self.z.value)
-        return T
+        return yaw_tilt_pose(self.yaw.value, self.tilt.value, (self.x.value, self.y.value, self.z.value))
 
     def update(self):
         T1 = self.goal_pose()
-        X = _translation([self.offset.value, 0.0, 0.0])  # the frame, in box coordinates
+        X = translation([self.offset.value, 0.0, 0.0])  # the frame, in box coordinates
         X_inv = sc.inv_se3(X)
         F0, F1 = self.T0 @ X, T1 @ X  # the frame's start and goal poses
         ss = np.linspace(0.0, 1.0, 61)
