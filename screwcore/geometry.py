@@ -56,22 +56,10 @@ def _axis_frame_one(p: np.ndarray, z0: float, z1: float, z2: float) -> np.ndarra
     return T
 
 
-def segment_frame(a, b) -> tuple[np.ndarray, np.ndarray]:
-    """(T, length) for segments from a to b: T has its origin at the midpoint and z along b − a
-    (z of the world when a = b); length = |b − a|. Poses a unit cylinder of height 1 along local z."""
-    a = as_array(a, "a", (3,))
-    b = as_array(b, "b", (3,))
-    d = b - a
-    length = np.linalg.norm(d, axis=-1)
-    safe = np.where((length > 0)[..., None], d, np.array([0.0, 0.0, 1.0]))
-    return axis_frame((a + b) / 2, safe), length
-
-
 def segment_poses(a, b) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(midpoints, wxyz, lengths) for segments from a to b (..., 3): wxyz (..., 4) is the unit quaternion
     of the shortest rotation taking z to (b − a)/|b − a|, q ∝ (1 + ẑ·u, ẑ × u) (a half turn about x for
-    u = −z, the identity for a = b). It poses a unit cylinder along local z, like segment_frame, with the
-    quaternion written out instead of the frame."""
+    u = −z, the identity for a = b): it poses a unit cylinder of height 1 along local z between a and b."""
     a = as_array(a, "a", (3,))
     b = as_array(b, "b", (3,))
     d = b - a

@@ -30,14 +30,6 @@ def test_axis_frame_of_z_is_the_identity_and_batches():
         geometry.axis_frame([0, 0, 0], [0, 0, 0])
 
 
-@given(vec(3), vec(3))
-def test_segment_frame_poses_a_unit_cylinder_between_the_points(a, b):
-    T, length = geometry.segment_frame(a, b)
-    assert length == pytest.approx(np.linalg.norm(b - a))
-    ends = [T[:3, :3] @ [0, 0, s * length / 2] + T[:3, 3] for s in (-1, 1)]
-    assert np.allclose(ends, [a, b], atol=1e-9)
-
-
 @given(vec(3), unit3(), vec(3))
 def test_nearest_axis_point_is_on_the_axis_and_perpendicular(p, d, r):
     n = geometry.nearest_axis_point(p, d, r)

@@ -24,7 +24,7 @@ from pathlib import Path
 import numpy as np
 
 from .._checks import as_array
-from .model import Robot, RobotFileError
+from .model import Robot, RobotFileError, joint_screw
 
 CONVENTIONS = ("standard", "modified")
 JOINT_KEYS = {"name", "type", "a", "alpha", "d", "theta_offset", "theta", "offset", "limits"}
@@ -112,7 +112,7 @@ def dh_to_poe(table: DHTable) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
             Z = F
             frames[i] = F
         w, p = Z[:3, 2], Z[:3, 3]
-        S[i] = np.concatenate([np.zeros(3), w]) if table.prismatic[i] else np.concatenate([w, -np.cross(w, p)])
+        S[i] = joint_screw(w, p, table.prismatic[i])
     frames[n] = F @ table.tool
     return S, frames[n].copy(), frames
 

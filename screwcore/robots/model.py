@@ -138,6 +138,11 @@ class Robot:
         )
 
 
+def joint_screw(w, p, prismatic: bool) -> np.ndarray:
+    """The space screw of a joint with unit axis w through p: (0, w) when prismatic, else (w, −w × p)."""
+    return np.concatenate([np.zeros(3), w]) if prismatic else np.concatenate([w, -np.cross(w, p)])
+
+
 def _chained_axis_points(screws: np.ndarray) -> np.ndarray:
     """A point on each joint axis at home: the one nearest the previous joint's point (origin first);
     prismatic joints (ω = 0) keep the previous point."""

@@ -16,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .model import Robot, RobotFileError
+from .model import Robot, RobotFileError, joint_screw
 
 MOVABLE = ("revolute", "continuous", "prismatic")
 KNOWN = MOVABLE + ("fixed", "floating", "planar")
@@ -326,7 +326,7 @@ def robot_from_urdf(path: Path, base_link=None, tip_link=None, meshes=True) -> R
         w = P[:3, :3] @ (j.axis / norm)
         p = P[:3, 3]
         prismatic = j.type == "prismatic"
-        screws.append(np.concatenate([np.zeros(3), w]) if prismatic else np.concatenate([w, -np.cross(w, p)]))
+        screws.append(joint_screw(w, p, prismatic))
         frames.append(P)
         jnames.append(j.name)
         jtypes.append("prismatic" if j.type == "prismatic" else "revolute")
