@@ -1,6 +1,8 @@
 """The `screwlab` command: serve the app, or open one page directly.
 
-Every subcommand is one function below that adds its parser and sets `run`; add new ones to SUBCOMMANDS.
+Every subcommand is one function that adds its parser and sets `run`: the app's own are in SUBCOMMANDS
+below, an extension's are registered with screwlab.extensions.register_subcommand. add_network_options
+and serve are the helpers they share.
 """
 
 from __future__ import annotations
@@ -9,6 +11,8 @@ import argparse
 import sys
 import time
 
+from .extensions import SUBCOMMANDS as EXTENSION_SUBCOMMANDS
+from .extensions import load_extensions
 from .server import DEFAULT_HOST, DEFAULT_PORT
 
 DESCRIPTION = """\
@@ -21,7 +25,7 @@ next free one, and the URL actually used is printed. Stop with Ctrl-C.
 """
 
 
-def _net(parser: argparse.ArgumentParser, defaults: bool) -> None:
+def add_network_options(parser: argparse.ArgumentParser, defaults: bool) -> None:
     d = (lambda v: v) if defaults else (lambda v: argparse.SUPPRESS)
     parser.add_argument("--host", default=d(DEFAULT_HOST), help=f"address to bind (default {DEFAULT_HOST})")
     parser.add_argument(
@@ -64,13 +68,13 @@ def _home(args) -> int:
 
 def _playground(sub) -> None:
     p = sub.add_parser("playground", help="the twist playground: a screw axis, its field and motion")
-    _net(p, False)
+    add_network_options(p, False)
     p.set_defaults(run=lambda a: serve(a, "playground"))
 
 
 def _wrench(sub) -> None:
     p = sub.add_parser("wrench", help="the wrench playground: force, point of application, couple")
-    _net(p, False)
+    add_network_options(p, False)
     p.set_defaults(run=lambda a: serve(a, "wrench"))
 
 
@@ -82,7 +86,7 @@ def _robot(sub) -> None:
     )
     p.add_argument("--base-link", help="URDF: the chain's base link (default: the root)")
     p.add_argument("--tip-link", help="URDF: the chain's tip link (default: the end of the longest chain)")
-    _net(p, False)
+    add_network_options(p, False)
     p.set_defaults(run=_run_robot)
 
 
@@ -102,23 +106,18 @@ def _run_robot(args) -> int:
     return serve(args, "robot", {"robot": robot})
 
 
-def _lessons(sub) -> None:
-    from lessons.cli import add_subcommands  # `lessons`, `lesson ID`, `export ID -o FILE.html`
-
-    add_subcommands(sub)
-
-
-SUBCOMMANDS = [_playground, _wrench, _robot, _lessons]
+SUBCOMMANDS = [_playground, _wrench, _robot]
 
 
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="screwlab", description=DESCRIPTION, formatter_class=argparse.RawDescriptionHelpFormatter
     )
-    _net(parser, True)
+    add_network_options(parser, True)
     parser.set_defaults(run=_home)
     sub = parser.add_subparsers(title="subcommands", metavar="COMMAND")
-    for add in SUBCOMMANDS:
+    load_extensions()
+    for add in SUBCOMMANDS + EXTENSION_SUBCOMMANDS:
         add(sub)
     return parser
 

@@ -17,14 +17,11 @@ DEFAULT_PORT = 8080
 
 
 def _load_pages() -> None:
-    """Import the modules that register pages (the app's own, then the lessons if present)."""
+    """Import the modules that register pages: the app's own, then every extension's."""
     from . import pages  # noqa: F401
+    from .extensions import load_extensions
 
-    try:
-        import lessons.pages  # noqa: F401
-    except ModuleNotFoundError as exc:
-        if exc.name not in ("lessons", "lessons.pages"):
-            raise
+    load_extensions()
 
 
 class App:

@@ -124,7 +124,7 @@ def wait_for(predicate, timeout: float = 10.0, interval: float = 0.01):
 def app_command(*args: str) -> list[str]:
     """`screwlab ARGS` as a user types it, or `python3 -m app.cli ARGS` when the console script is absent."""
     exe = shutil.which("screwlab")
-    return [exe, *args] if exe else [sys.executable, "-m", "app.cli", *args]
+    return [exe, *args] if exe else [sys.executable, "-m", "screwlab.cli", *args]
 
 
 def free_port() -> int:

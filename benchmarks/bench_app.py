@@ -29,8 +29,7 @@ import msgspec
 import numpy as np
 import viser
 import zstandard
-
-from app.testing import serving
+from screwlab.testing import serving
 
 UPDATES = 150
 WARMUP = 10

@@ -5,7 +5,8 @@ from __future__ import annotations
 import argparse
 import sys
 
-from app.cli import _net, serve
+from screwlab.cli import add_network_options, serve
+from screwlab.extensions import register_subcommand
 
 from . import catalog
 
@@ -45,13 +46,14 @@ def run_export(args: argparse.Namespace) -> int:
     return 0
 
 
+@register_subcommand
 def add_subcommands(sub) -> None:
     """Add `lessons`, `lesson` and `export` to the `screwlab` subparsers."""
     p = sub.add_parser("lessons", help="list the course: number, id and title of every lesson")
     p.set_defaults(run=run_list)
     p = sub.add_parser("lesson", help="open one lesson (ids: screwlab lessons)")
     p.add_argument("id", help="lesson id, e.g. twists")
-    _net(p, False)
+    add_network_options(p, False)
     p.set_defaults(run=run_lesson)
     p = sub.add_parser("export", help="write one lesson's scene as a self-contained, view-only HTML file")
     p.add_argument("id", help="lesson id, e.g. chasles")

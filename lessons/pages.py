@@ -8,8 +8,7 @@ from __future__ import annotations
 import html
 
 import numpy as np
-
-from app.page import Page, register_page
+from screwlab.page import Page, register_page
 
 from . import catalog, mathtext, progress
 from .exercise import Exercise

@@ -16,8 +16,7 @@ import time
 from pathlib import Path
 
 import numpy as np
-
-from app.testing import app_command
+from screwlab.testing import app_command
 
 ROOT = Path(__file__).resolve().parent.parent
 CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"

@@ -14,9 +14,8 @@ import numpy as np
 import pytest
 import viser
 from hypothesis import HealthCheck, settings
-
-from app.server import App
-from app.testing import open_tab, wait_for
+from screwlab.server import App
+from screwlab.testing import open_tab, wait_for
 
 settings.register_profile(
     "screwlab", max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow], derandomize=False
@@ -24,6 +23,20 @@ settings.register_profile(
 # CI draws the same examples on every run (reproducible verdicts); local runs keep exploring new ones.
 settings.register_profile("ci", parent=settings.get_profile("screwlab"), derandomize=True)
 settings.load_profile("ci" if os.environ.get("CI") else "screwlab")
+
+
+def pytest_configure(config):
+    # the marker is also declared here so the suite runs the same from a copy outside the checkout
+    config.addinivalue_line("markers", "browser: drives headless Chromium against the app (slow)")
+
+
+def pytest_report_header(config):
+    import screwlab
+
+    import screwcore
+
+    return f"screwcore from {screwcore.__file__}, screwlab from {screwlab.__file__}"
+
 
 W1, W2, L1, L2, H1, H2 = 0.109, 0.082, 0.425, 0.392, 0.089, 0.095
 UR5_M = np.array([[-1.0, 0, 0, L1 + L2], [0, 0, 1, W1 + W2], [0, 1, 0, H1 - H2], [0, 0, 0, 1]])

@@ -13,17 +13,16 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
+from screwlab.pages.robot_debug import DEPENDENT, LINT_ERROR
+from screwlab.primitives import style
+from screwlab.testing import open_tab, wait_for
 
 import screwcore as sc
-from app.pages.robot_debug import DEPENDENT, LINT_ERROR
-from app.primitives import style
-from app.testing import open_tab, wait_for
 from tests.conftest import UR5_M, UR5_S
 from tests.scene_util import drawn_screws, world_pose
 
-ROOT = Path(__file__).resolve().parents[1]
-ARM3 = ROOT / "tests" / "data" / "robots" / "arm_pkg" / "urdf" / "arm3.urdf"
-PANDA = ROOT / "assets" / "robots" / "panda.yaml"
+ARM3 = Path(__file__).resolve().parent / "data" / "robots" / "arm_pkg" / "urdf" / "arm3.urdf"
+PANDA = sc.shipped_robots()["panda"]
 TOL = 1e-5  # scene arrays are float32
 
 
@@ -317,7 +316,7 @@ def test_robot_menu_lists_shipped_and_example_robots(app, tab, notes):
 
 
 def test_upload_names_and_urdf_mesh_paths_stay_inside_the_upload():
-    from app.robot_upload import upload_name, without_mesh_paths
+    from screwlab.robot_upload import upload_name, without_mesh_paths
 
     assert upload_name("../../etc/robot.yaml") == "robot.yaml"
     assert upload_name("C:\\Users\\me\\arm.urdf") == "arm.urdf"

@@ -13,12 +13,12 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from screwlab import cli
+from screwlab.page import PAGES, Page
+from screwlab.server import App
+from screwlab.testing import open_tab, wait_for
 
 import screwcore as sc
-from app import cli
-from app.page import PAGES, Page
-from app.server import App
-from app.testing import open_tab, wait_for
 from tests.conftest import UR5_M, UR5_S
 from tests.scene_util import world_pose
 from tests.test_app_scene import snapshot
@@ -218,10 +218,10 @@ def test_busy_port_uses_the_next_one_and_says_so():
             app.stop()
 
 
-def test_screwlab_robot_runs_as_a_command_and_prints_its_url():
+def test_screwlab_robot_runs_as_a_command_and_prints_its_url(tmp_path):
     proc = subprocess.Popen(
-        [sys.executable, "-m", "app", "robot", "planar_3r", "--port", "0"],
-        cwd=ROOT,
+        [sys.executable, "-m", "screwlab", "robot", "planar_3r", "--port", "0"],
+        cwd=tmp_path,  # the installed package, not the checkout
         stdout=subprocess.PIPE,
         stderr=subprocess.STDOUT,
         text=True,

@@ -24,8 +24,7 @@ from browser_util import (
     run_app,
     wait_stable,
 )
-
-from app.testing import serving
+from screwlab.testing import serving
 
 pytestmark = pytest.mark.browser
 
@@ -167,7 +166,7 @@ def test_robot_view_renders_and_follows_a_joint_slider(browser):
 def lesson_ids() -> list[str]:
     """Lesson ids from `screwlab lessons`; skips while that subcommand does not exist yet."""
     try:
-        from app.cli import build_parser
+        from screwlab.cli import build_parser
 
         build_parser().parse_args(["lessons"])
     except (ImportError, SystemExit):
@@ -205,7 +204,7 @@ def test_lesson_page_shows_rendered_math(browser):
 def test_exported_lesson_renders_from_file(browser, tmp_path):
     lesson = pick_lesson(lesson_ids())
     try:
-        from app.cli import build_parser
+        from screwlab.cli import build_parser
 
         build_parser().parse_args(["export", lesson, "-o", "x.html"])
     except (ImportError, SystemExit):

@@ -11,10 +11,9 @@ import re
 
 import numpy as np
 import pytest
-
-from lessons import catalog, mathtext
-from lessons.exercise import Exercise, Feedback
-from lessons.latexfmt import typed
+from screwlab.lessons import catalog, mathtext
+from screwlab.lessons.exercise import Exercise, Feedback
+from screwlab.lessons.latexfmt import typed
 
 LESSONS = catalog.lessons()
 EXERCISES = [(cls, ex) for cls in LESSONS for ex in cls.exercises]

@@ -7,12 +7,12 @@ import math
 
 import numpy as np
 import pytest
+from screwlab.lessons.course import l09_singularities as l9
+from screwlab.lessons.course import l10_wrenches as l10
+from screwlab.lessons.course import l11_power_reciprocity as l11
+from screwlab.lessons.course import l12_statics as l12
 
 import screwcore as sc
-from lessons.course import l09_singularities as l9
-from lessons.course import l10_wrenches as l10
-from lessons.course import l11_power_reciprocity as l11
-from lessons.course import l12_statics as l12
 from screwcore.robots import singularity_report
 
 SEEDS = range(10)

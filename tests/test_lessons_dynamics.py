@@ -13,9 +13,8 @@ import math
 
 import numpy as np
 import pytest
-
-from lessons.course import l14_rigid_body_dynamics as l14
-from lessons.course import l15_chain_dynamics as l15
+from screwlab.lessons.course import l14_rigid_body_dynamics as l14
+from screwlab.lessons.course import l15_chain_dynamics as l15
 
 DRAWS = 25
 G = 9.81

@@ -8,11 +8,10 @@ import math
 import numpy as np
 from scipy.linalg import expm
 from scipy.spatial.transform import Rotation
-
-from lessons.course import l05_exponential as l5
-from lessons.course import l06_poe as l6
-from lessons.course import l07_adjoint as l7
-from lessons.course import l08_jacobian as l8
+from screwlab.lessons.course import l05_exponential as l5
+from screwlab.lessons.course import l06_poe as l6
+from screwlab.lessons.course import l07_adjoint as l7
+from screwlab.lessons.course import l08_jacobian as l8
 
 SEEDS = range(12)
 

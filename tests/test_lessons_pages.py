@@ -10,11 +10,10 @@ import re
 import msgspec
 import pytest
 import zstandard
-
-from app.page import PAGES
-from lessons import catalog
-from lessons.export import NOTE, export_lesson
-from lessons.latexfmt import typed
+from screwlab.lessons import catalog
+from screwlab.lessons.export import NOTE, export_lesson
+from screwlab.lessons.latexfmt import typed
+from screwlab.page import PAGES
 
 
 class Tab:
@@ -41,7 +40,7 @@ def click(handle):
 
 @pytest.fixture(scope="module")
 def app():
-    from app.server import App
+    from screwlab.server import App
 
     with contextlib.redirect_stdout(io.StringIO()):
         a = App(port=0)
@@ -161,7 +160,7 @@ def test_export_writes_one_offline_file(tmp_path, lesson_id):
 
 
 def test_cli_lists_and_exports(tmp_path, capsys):
-    from app import cli
+    from screwlab import cli
 
     if "export" not in cli.build_parser().format_help():
         pytest.skip("the lesson subcommands are not in app/cli.py yet")
@@ -176,7 +175,7 @@ def test_cli_lists_and_exports(tmp_path, capsys):
 
 
 def test_animation_thread_stops_when_the_tab_disconnects(app):
-    from lessons import pages
+    from screwlab.lessons import pages
 
     tab = Tab(app.server, 16)
     page = app.open(tab, "lesson", id="chasles")

@@ -8,11 +8,10 @@ import numpy as np
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
-
-from lessons import mathtext
-from lessons.answers import AnswerError, parse_answer
-from lessons.exercise import Exercise
-from lessons.latexfmt import TWIST, typed
+from screwlab.lessons import mathtext
+from screwlab.lessons.answers import AnswerError, parse_answer
+from screwlab.lessons.exercise import Exercise
+from screwlab.lessons.latexfmt import TWIST, typed
 
 
 @pytest.mark.parametrize(

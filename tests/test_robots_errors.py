@@ -8,9 +8,9 @@ from pathlib import Path
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from screwlab.cli import main
 
 import screwcore as sc
-from app.cli import main
 from screwcore.robots import example_data
 
 DATA = Path(__file__).parent / "data" / "robots"
@@ -249,7 +249,7 @@ def test_check_example_without_package(capsys, monkeypatch):
 
 SOURCES = {
     ".urdf": (DATA / "prismatic.urdf").read_text(),
-    ".yaml": (Path(__file__).parents[1] / "assets" / "robots" / "scara_cobra600.yaml").read_text(),
+    ".yaml": sc.shipped_robots()["scara_cobra600"].read_text(),
     ".json": '{"home": [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]], '
     '"joints": [{"screw": [0,0,1,0,0,0], "limits": [-1,1]}]}',
 }

@@ -5,15 +5,15 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from screwlab.lessons import params as rp
+from screwlab.lessons import views
+from screwlab.lessons.course._kinematics import screw_pose, yaw_tilt_pose
+from screwlab.lessons.exercise import Exercise
+from screwlab.lessons.latexfmt import TWIST, XYZ, mat, num, vec
+from screwlab.lessons.lesson import Lesson
+from screwlab.primitives import FrameView, ScrewAxisView
 
 import screwcore as sc
-from app.primitives import FrameView, ScrewAxisView
-from lessons import params as rp
-from lessons import views
-from lessons.course._kinematics import screw_pose, yaw_tilt_pose
-from lessons.exercise import Exercise
-from lessons.latexfmt import TWIST, XYZ, mat, num, vec
-from lessons.lesson import Lesson
 
 ANGLES = (math.pi / 2, math.pi / 3, 2 * math.pi / 3, math.pi / 4, math.pi / 6)
 

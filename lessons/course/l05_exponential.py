@@ -5,15 +5,15 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from screwlab.lessons import params as rp
+from screwlab.lessons import views
+from screwlab.lessons.course._kinematics import angle_tex
+from screwlab.lessons.exercise import Exercise
+from screwlab.lessons.latexfmt import XYZ, mat, num, vec
+from screwlab.lessons.lesson import Lesson
+from screwlab.primitives import FrameView, ScrewAxisView
 
 import screwcore as sc
-from app.primitives import FrameView, ScrewAxisView
-from lessons import params as rp
-from lessons import views
-from lessons.course._kinematics import angle_tex
-from lessons.exercise import Exercise
-from lessons.latexfmt import XYZ, mat, num, vec
-from lessons.lesson import Lesson
 from screwcore import geometry
 
 ANGLES = (math.pi / 2, math.pi, math.pi / 3, -math.pi / 2, 2 * math.pi / 3)

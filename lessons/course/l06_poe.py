@@ -5,11 +5,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-
-import screwcore as sc
-from app.primitives import ChainView, FrameView, ScrewAxesView
-from lessons import params as rp
-from lessons.course._kinematics import (
+from screwlab.lessons import params as rp
+from screwlab.lessons.course._kinematics import (
     QUARTERS,
     UR5_SCALE,
     angle_tex,
@@ -19,9 +16,12 @@ from lessons.course._kinematics import (
     sci_tex,
     ur5_dh,
 )
-from lessons.exercise import Exercise
-from lessons.latexfmt import TWIST, XYZ, mat, num, vec
-from lessons.lesson import Lesson
+from screwlab.lessons.exercise import Exercise
+from screwlab.lessons.latexfmt import TWIST, XYZ, mat, num, vec
+from screwlab.lessons.lesson import Lesson
+from screwlab.primitives import ChainView, FrameView, ScrewAxesView
+
+import screwcore as sc
 from screwcore.robots.dh import DHTable, dh_fk, dh_frames, dh_to_poe
 
 SCREWS = ("at home: S_i", "now: S_i(θ) (lesson 8)", "hidden")

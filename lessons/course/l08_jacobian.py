@@ -3,15 +3,15 @@
 from __future__ import annotations
 
 import numpy as np
+from screwlab.lessons import params as rp
+from screwlab.lessons import views
+from screwlab.lessons.course._kinematics import QUARTERS, UR5_SCALE, angles_tex, planar_3r
+from screwlab.lessons.exercise import Exercise
+from screwlab.lessons.latexfmt import TWIST, XYZ, mat, vec
+from screwlab.lessons.lesson import Lesson
+from screwlab.primitives import ChainView, ScrewAxisView, TwistView
 
 import screwcore as sc
-from app.primitives import ChainView, ScrewAxisView, TwistView
-from lessons import params as rp
-from lessons import views
-from lessons.course._kinematics import QUARTERS, UR5_SCALE, angles_tex, planar_3r
-from lessons.exercise import Exercise
-from lessons.latexfmt import TWIST, XYZ, mat, vec
-from lessons.lesson import Lesson
 from screwcore import geometry
 
 MODES = ("space: columns of J_s", "body: columns of J_b (in the tool frame)")

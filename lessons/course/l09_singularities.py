@@ -5,15 +5,15 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from screwlab.lessons import params as rp
+from screwlab.lessons import views
+from screwlab.lessons.course._kinematics import QUARTERS, UR5_SCALE, angles_tex, planar_3r
+from screwlab.lessons.exercise import Exercise
+from screwlab.lessons.latexfmt import TWIST, num, vec
+from screwlab.lessons.lesson import Lesson
+from screwlab.primitives import ChainView, chain_state, style
 
 import screwcore as sc
-from app.primitives import ChainView, chain_state, style
-from lessons import params as rp
-from lessons import views
-from lessons.course._kinematics import QUARTERS, UR5_SCALE, angles_tex, planar_3r
-from lessons.exercise import Exercise
-from lessons.latexfmt import TWIST, num, vec
-from lessons.lesson import Lesson
 from screwcore import geometry
 from screwcore.robots import singularity_report
 

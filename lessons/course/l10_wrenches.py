@@ -5,13 +5,13 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from screwlab.lessons import params as rp
+from screwlab.lessons.exercise import Exercise
+from screwlab.lessons.latexfmt import WRENCH, XYZ, num, vec
+from screwlab.lessons.lesson import Lesson
+from screwlab.primitives import VelocityFieldView, WrenchView
 
 import screwcore as sc
-from app.primitives import VelocityFieldView, WrenchView
-from lessons import params as rp
-from lessons.exercise import Exercise
-from lessons.latexfmt import WRENCH, XYZ, num, vec
-from lessons.lesson import Lesson
 from screwcore import geometry
 
 FORCE_SCALE = 0.1  # m of arrow per N

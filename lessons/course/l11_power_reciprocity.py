@@ -3,13 +3,13 @@
 from __future__ import annotations
 
 import numpy as np
+from screwlab.lessons import params as rp
+from screwlab.lessons.exercise import Exercise
+from screwlab.lessons.latexfmt import mat, num, vec
+from screwlab.lessons.lesson import Lesson
+from screwlab.primitives import ScrewAxesView, ScrewAxisView, TwistView, WrenchView
 
 import screwcore as sc
-from app.primitives import ScrewAxesView, ScrewAxisView, TwistView, WrenchView
-from lessons import params as rp
-from lessons.exercise import Exercise
-from lessons.latexfmt import mat, num, vec
-from lessons.lesson import Lesson
 
 FORCE_SCALE = 0.5  # m of arrow per N
 Z = np.array([0.0, 0.0, 1.0])

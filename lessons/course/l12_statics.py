@@ -5,15 +5,15 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from screwlab.lessons import params as rp
+from screwlab.lessons import views
+from screwlab.lessons.course._kinematics import QUARTERS, UR5_SCALE, angles_tex, planar_3r, translation
+from screwlab.lessons.exercise import Exercise
+from screwlab.lessons.latexfmt import num, vec
+from screwlab.lessons.lesson import Lesson
+from screwlab.primitives import ChainView, WrenchView
 
 import screwcore as sc
-from app.primitives import ChainView, WrenchView
-from lessons import params as rp
-from lessons import views
-from lessons.course._kinematics import QUARTERS, UR5_SCALE, angles_tex, planar_3r, translation
-from lessons.exercise import Exercise
-from lessons.latexfmt import num, vec
-from lessons.lesson import Lesson
 
 G = 10.0  # m/s², rounded for hand work in the exercises
 ROBOTS = {  # key: (robot name, drawing scale, m of force arrow per N, m of torque arrow per N·m)

@@ -5,15 +5,15 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from screwlab.lessons import params as rp
+from screwlab.lessons import views
+from screwlab.lessons.course._kinematics import translation
+from screwlab.lessons.exercise import Exercise
+from screwlab.lessons.latexfmt import WRENCH, mat, num, vec
+from screwlab.lessons.lesson import Lesson
+from screwlab.primitives import ScrewAxisView, WrenchView
 
 import screwcore as sc
-from app.primitives import ScrewAxisView, WrenchView
-from lessons import params as rp
-from lessons import views
-from lessons.course._kinematics import translation
-from lessons.exercise import Exercise
-from lessons.latexfmt import WRENCH, mat, num, vec
-from lessons.lesson import Lesson
 
 MOMENTUM = ("J_x", "J_y", "J_z", "l_x", "l_y", "l_z")
 HEIGHT = 1.3  # m: the fixed frame of the scene sits this high above the floor grid

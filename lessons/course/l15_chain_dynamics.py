@@ -5,15 +5,15 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from screwlab.lessons import params as rp
+from screwlab.lessons import views
+from screwlab.lessons.course._kinematics import translation
+from screwlab.lessons.exercise import Exercise
+from screwlab.lessons.latexfmt import mat, num, vec
+from screwlab.lessons.lesson import Lesson
+from screwlab.primitives import ChainView, WrenchView
 
 import screwcore as sc
-from app.primitives import ChainView, WrenchView
-from lessons import params as rp
-from lessons import views
-from lessons.course._kinematics import translation
-from lessons.exercise import Exercise
-from lessons.latexfmt import mat, num, vec
-from lessons.lesson import Lesson
 
 G = 9.81
 GRAVITY = (0.0, -G, 0.0)  # the arm moves in the x–y plane with y up

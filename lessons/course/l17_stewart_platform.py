@@ -3,15 +3,15 @@
 from __future__ import annotations
 
 import numpy as np
+from screwlab.lessons import params as rp
+from screwlab.lessons import views
+from screwlab.lessons.course._kinematics import yaw_pose
+from screwlab.lessons.exercise import Exercise
+from screwlab.lessons.latexfmt import WRENCH, num, vec
+from screwlab.lessons.lesson import Lesson
+from screwlab.primitives import FrameView, ScrewAxesView, ScrewAxisView, WrenchView
 
 import screwcore as sc
-from app.primitives import FrameView, ScrewAxesView, ScrewAxisView, WrenchView
-from lessons import params as rp
-from lessons import views
-from lessons.course._kinematics import yaw_pose
-from lessons.exercise import Exercise
-from lessons.latexfmt import WRENCH, num, vec
-from lessons.lesson import Lesson
 
 DESIGN = sc.stewart_platform()
 NEAR_SINGULAR = 0.02  # a platform twist counts as "nearly free" when σ_min < 2 % of σ_max

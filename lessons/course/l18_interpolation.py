@@ -5,15 +5,15 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from screwlab.lessons import params as rp
+from screwlab.lessons import views
+from screwlab.lessons.course._kinematics import Z, screw_pose, translation, yaw_pose, yaw_tilt_pose
+from screwlab.lessons.exercise import Exercise
+from screwlab.lessons.latexfmt import XYZ, mat, num, vec
+from screwlab.lessons.lesson import Lesson
+from screwlab.primitives import ScrewAxisView
 
 import screwcore as sc
-from app.primitives import ScrewAxisView
-from lessons import params as rp
-from lessons import views
-from lessons.course._kinematics import Z, screw_pose, translation, yaw_pose, yaw_tilt_pose
-from lessons.exercise import Exercise
-from lessons.latexfmt import XYZ, mat, num, vec
-from lessons.lesson import Lesson
 
 ANGLES = (90.0, 60.0, 120.0, -90.0, 45.0)
 FRACTIONS = (0.25, 0.5, 0.75)

@@ -8,20 +8,25 @@ and screw lists (YAML/JSON with `home`/`M` and `joints`, or `S`/`B` arrays). Nam
 from __future__ import annotations
 
 import json
+from importlib import resources
 from pathlib import Path
 
 import numpy as np
 
 from .model import Robot, RobotFileError, frames_on_axes
 
-ASSETS = Path(__file__).resolve().parents[2] / "assets" / "robots"
 JOINT_TYPES = ("revolute", "prismatic", "continuous")
 SUFFIXES = (".yaml", ".yml", ".json", ".urdf")
 
 
+def assets() -> Path:
+    """The folder of shipped files (the repository's assets/, installed as the package screwcore.assets)."""
+    return Path(str(resources.files("screwcore.assets")))
+
+
 def shipped_robots() -> dict[str, Path]:
     """Names of the robots in assets/robots (file stem -> path)."""
-    return {p.stem: p for p in sorted(ASSETS.glob("*")) if p.suffix in SUFFIXES}
+    return {p.stem: p for p in sorted((assets() / "robots").glob("*")) if p.suffix in SUFFIXES}
 
 
 def resolve_path(path_or_name) -> Path:
