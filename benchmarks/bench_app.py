@@ -29,6 +29,7 @@ import msgspec
 import numpy as np
 import viser
 import zstandard
+
 from screwlab.testing import serving
 
 UPDATES = 150

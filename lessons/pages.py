@@ -8,6 +8,7 @@ from __future__ import annotations
 import html
 
 import numpy as np
+
 from screwlab.page import Page, register_page
 
 from . import catalog, mathtext, progress

@@ -16,6 +16,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+
 from screwlab.testing import app_command
 
 ROOT = Path(__file__).resolve().parent.parent

@@ -14,6 +14,7 @@ import numpy as np
 import pytest
 import viser
 from hypothesis import HealthCheck, settings
+
 from screwlab.server import App
 from screwlab.testing import open_tab, wait_for
 
@@ -31,9 +32,8 @@ def pytest_configure(config):
 
 
 def pytest_report_header(config):
-    import screwlab
-
     import screwcore
+    import screwlab
 
     return f"screwcore from {screwcore.__file__}, screwlab from {screwlab.__file__}"
 

@@ -13,11 +13,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
+
+import screwcore as sc
 from screwlab.pages.robot_debug import DEPENDENT, LINT_ERROR
 from screwlab.primitives import style
 from screwlab.testing import open_tab, wait_for
-
-import screwcore as sc
 from tests.conftest import UR5_M, UR5_S
 from tests.scene_util import drawn_screws, world_pose
 

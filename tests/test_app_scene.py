@@ -8,10 +8,10 @@ import time
 
 import numpy as np
 import pytest
-from screwlab.primitives import style
-from screwlab.testing import wait_for
 
 import screwcore as sc
+from screwlab.primitives import style
+from screwlab.testing import wait_for
 from tests.conftest import UR5_M, UR5_S
 from tests.scene_util import drawn_screws, to_world, world_pose
 

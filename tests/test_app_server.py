@@ -13,12 +13,12 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+
+import screwcore as sc
 from screwlab import cli
 from screwlab.page import PAGES, Page
 from screwlab.server import App
 from screwlab.testing import open_tab, wait_for
-
-import screwcore as sc
 from tests.conftest import UR5_M, UR5_S
 from tests.scene_util import world_pose
 from tests.test_app_scene import snapshot

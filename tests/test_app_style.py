@@ -7,8 +7,8 @@ import pytest
 import viser.transforms as vtf
 from hypothesis import given
 from hypothesis import strategies as st
-from screwlab.primitives import style
 
+from screwlab.primitives import style
 from tests.screw_strategies import quat_matrix as matrix
 
 unit_quaternion = st.lists(st.floats(-1, 1), min_size=4, max_size=4).filter(lambda v: np.linalg.norm(v) > 1e-3)

@@ -24,6 +24,7 @@ from browser_util import (
     run_app,
     wait_stable,
 )
+
 from screwlab.testing import serving
 
 pytestmark = pytest.mark.browser

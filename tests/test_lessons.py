@@ -11,6 +11,7 @@ import re
 
 import numpy as np
 import pytest
+
 from screwlab.lessons import catalog, mathtext
 from screwlab.lessons.exercise import Exercise, Feedback
 from screwlab.lessons.latexfmt import typed

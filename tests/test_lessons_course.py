@@ -6,12 +6,12 @@ import math
 
 import numpy as np
 import pytest
+
+import screwcore as sc
 from screwlab.lessons.course import l01_chasles as l1
 from screwlab.lessons.course import l02_twists as l2
 from screwlab.lessons.course import l03_pitch as l3
 from screwlab.lessons.course import l04_velocity_field as l4
-
-import screwcore as sc
 
 SEEDS = range(10)
 

@@ -7,13 +7,13 @@ import math
 
 import numpy as np
 import pytest
+
+import screwcore as sc
+from screwcore.robots import singularity_report
 from screwlab.lessons.course import l09_singularities as l9
 from screwlab.lessons.course import l10_wrenches as l10
 from screwlab.lessons.course import l11_power_reciprocity as l11
 from screwlab.lessons.course import l12_statics as l12
-
-import screwcore as sc
-from screwcore.robots import singularity_report
 
 SEEDS = range(10)
 UR5 = sc.load_robot("ur5")

@@ -13,6 +13,7 @@ import math
 
 import numpy as np
 import pytest
+
 from screwlab.lessons.course import l14_rigid_body_dynamics as l14
 from screwlab.lessons.course import l15_chain_dynamics as l15
 

@@ -8,6 +8,7 @@ import math
 import numpy as np
 from scipy.linalg import expm
 from scipy.spatial.transform import Rotation
+
 from screwlab.lessons.course import l05_exponential as l5
 from screwlab.lessons.course import l06_poe as l6
 from screwlab.lessons.course import l07_adjoint as l7

@@ -10,6 +10,7 @@ import re
 import msgspec
 import pytest
 import zstandard
+
 from screwlab.lessons import catalog
 from screwlab.lessons.export import NOTE, export_lesson
 from screwlab.lessons.latexfmt import typed

@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
+
 from screwlab.lessons import mathtext
 from screwlab.lessons.answers import AnswerError, parse_answer
 from screwlab.lessons.exercise import Exercise

@@ -13,9 +13,9 @@ import zipfile
 from pathlib import Path
 
 import pytest
-import screwlab
 
 import screwcore as sc
+import screwlab
 
 CHECKOUT = Path(__file__).resolve().parents[1]
 PYPROJECT = CHECKOUT / "pyproject.toml"

@@ -8,10 +8,10 @@ from pathlib import Path
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from screwlab.cli import main
 
 import screwcore as sc
 from screwcore.robots import example_data
+from screwlab.cli import main
 
 DATA = Path(__file__).parent / "data" / "robots"
 

@@ -5,6 +5,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
+
+import screwcore as sc
 from screwlab.lessons import params as rp
 from screwlab.lessons import views
 from screwlab.lessons.course._kinematics import screw_pose, yaw_tilt_pose
@@ -12,8 +14,6 @@ from screwlab.lessons.exercise import Exercise
 from screwlab.lessons.latexfmt import TWIST, XYZ, mat, num, vec
 from screwlab.lessons.lesson import Lesson
 from screwlab.primitives import FrameView, ScrewAxisView
-
-import screwcore as sc
 
 ANGLES = (math.pi / 2, math.pi / 3, 2 * math.pi / 3, math.pi / 4, math.pi / 6)
 

@@ -5,14 +5,14 @@ from __future__ import annotations
 import math
 
 import numpy as np
+
+import screwcore as sc
 from screwlab.lessons import params as rp
 from screwlab.lessons import views
 from screwlab.lessons.exercise import Exercise
 from screwlab.lessons.latexfmt import TWIST, XYZ, num, vec
 from screwlab.lessons.lesson import Lesson
 from screwlab.primitives import ScrewAxisView, TwistView
-
-import screwcore as sc
 
 
 class HingeTwist(Exercise):

@@ -5,14 +5,14 @@ from __future__ import annotations
 import math
 
 import numpy as np
+
+import screwcore as sc
 from screwlab.lessons import params as rp
 from screwlab.lessons import views
 from screwlab.lessons.exercise import Exercise
 from screwlab.lessons.latexfmt import num, vec
 from screwlab.lessons.lesson import Lesson
 from screwlab.primitives import ScrewAxisView
-
-import screwcore as sc
 
 
 def _twist(rng, translation_chance: float = 0.0) -> np.ndarray:

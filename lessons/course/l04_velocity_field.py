@@ -5,15 +5,15 @@ from __future__ import annotations
 import math
 
 import numpy as np
+
+import screwcore as sc
+from screwcore import geometry
 from screwlab.lessons import params as rp
 from screwlab.lessons import views
 from screwlab.lessons.exercise import Exercise
 from screwlab.lessons.latexfmt import num, vec
 from screwlab.lessons.lesson import Lesson
 from screwlab.primitives import ScrewAxisView, VelocityFieldView
-
-import screwcore as sc
-from screwcore import geometry
 
 V_LABELS = ("v_{P,x}", "v_{P,y}", "v_{P,z}")
 

@@ -5,6 +5,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
+
+import screwcore as sc
+from screwcore import geometry
 from screwlab.lessons import params as rp
 from screwlab.lessons import views
 from screwlab.lessons.course._kinematics import angle_tex
@@ -12,9 +15,6 @@ from screwlab.lessons.exercise import Exercise
 from screwlab.lessons.latexfmt import XYZ, mat, num, vec
 from screwlab.lessons.lesson import Lesson
 from screwlab.primitives import FrameView, ScrewAxisView
-
-import screwcore as sc
-from screwcore import geometry
 
 ANGLES = (math.pi / 2, math.pi, math.pi / 3, -math.pi / 2, 2 * math.pi / 3)
 # unit axes with hand-friendly components (3-4-5 triangles and the coordinate axes)

@@ -5,6 +5,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
+
+import screwcore as sc
+from screwcore.robots.dh import DHTable, dh_fk, dh_frames, dh_to_poe
 from screwlab.lessons import params as rp
 from screwlab.lessons.course._kinematics import (
     QUARTERS,
@@ -20,9 +23,6 @@ from screwlab.lessons.exercise import Exercise
 from screwlab.lessons.latexfmt import TWIST, XYZ, mat, num, vec
 from screwlab.lessons.lesson import Lesson
 from screwlab.primitives import ChainView, FrameView, ScrewAxesView
-
-import screwcore as sc
-from screwcore.robots.dh import DHTable, dh_fk, dh_frames, dh_to_poe
 
 SCREWS = ("at home: S_i", "now: S_i(θ) (lesson 8)", "hidden")
 

@@ -5,13 +5,13 @@ from __future__ import annotations
 import math
 
 import numpy as np
+
+import screwcore as sc
 from screwlab.lessons import params as rp
 from screwlab.lessons.exercise import Exercise
 from screwlab.lessons.latexfmt import TWIST, mat, num, vec
 from screwlab.lessons.lesson import Lesson
 from screwlab.primitives import FrameView, ScrewAxisView
-
-import screwcore as sc
 
 TURNS = (math.pi / 2, -math.pi / 2, math.pi)
 

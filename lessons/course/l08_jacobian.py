@@ -3,6 +3,9 @@
 from __future__ import annotations
 
 import numpy as np
+
+import screwcore as sc
+from screwcore import geometry
 from screwlab.lessons import params as rp
 from screwlab.lessons import views
 from screwlab.lessons.course._kinematics import QUARTERS, UR5_SCALE, angles_tex, planar_3r
@@ -10,9 +13,6 @@ from screwlab.lessons.exercise import Exercise
 from screwlab.lessons.latexfmt import TWIST, XYZ, mat, vec
 from screwlab.lessons.lesson import Lesson
 from screwlab.primitives import ChainView, ScrewAxisView, TwistView
-
-import screwcore as sc
-from screwcore import geometry
 
 MODES = ("space: columns of J_s", "body: columns of J_b (in the tool frame)")
 

@@ -5,6 +5,10 @@ from __future__ import annotations
 import math
 
 import numpy as np
+
+import screwcore as sc
+from screwcore import geometry
+from screwcore.robots import singularity_report
 from screwlab.lessons import params as rp
 from screwlab.lessons import views
 from screwlab.lessons.course._kinematics import QUARTERS, UR5_SCALE, angles_tex, planar_3r
@@ -12,10 +16,6 @@ from screwlab.lessons.exercise import Exercise
 from screwlab.lessons.latexfmt import TWIST, num, vec
 from screwlab.lessons.lesson import Lesson
 from screwlab.primitives import ChainView, chain_state, style
-
-import screwcore as sc
-from screwcore import geometry
-from screwcore.robots import singularity_report
 
 # The UR5's shoulder singularity with θ3 = −90°, θ4 = 0: the wrist point (where the axes of joints 5 and 6
 # meet) lies in the vertical plane through axis 1 parallel to axes 2–4, i.e. its x is 0 (θ1 = 0). With Modern

@@ -5,14 +5,14 @@ from __future__ import annotations
 import math
 
 import numpy as np
+
+import screwcore as sc
+from screwcore import geometry
 from screwlab.lessons import params as rp
 from screwlab.lessons.exercise import Exercise
 from screwlab.lessons.latexfmt import WRENCH, XYZ, num, vec
 from screwlab.lessons.lesson import Lesson
 from screwlab.primitives import VelocityFieldView, WrenchView
-
-import screwcore as sc
-from screwcore import geometry
 
 FORCE_SCALE = 0.1  # m of arrow per N
 VIEWS = ("as applied: f at q, plus the couple c", "reduced: f on the central axis, plus the couple h f")

@@ -3,13 +3,13 @@
 from __future__ import annotations
 
 import numpy as np
+
+import screwcore as sc
 from screwlab.lessons import params as rp
 from screwlab.lessons.exercise import Exercise
 from screwlab.lessons.latexfmt import mat, num, vec
 from screwlab.lessons.lesson import Lesson
 from screwlab.primitives import ScrewAxesView, ScrewAxisView, TwistView, WrenchView
-
-import screwcore as sc
 
 FORCE_SCALE = 0.5  # m of arrow per N
 Z = np.array([0.0, 0.0, 1.0])

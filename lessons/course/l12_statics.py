@@ -5,6 +5,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
+
+import screwcore as sc
 from screwlab.lessons import params as rp
 from screwlab.lessons import views
 from screwlab.lessons.course._kinematics import QUARTERS, UR5_SCALE, angles_tex, planar_3r, translation
@@ -12,8 +14,6 @@ from screwlab.lessons.exercise import Exercise
 from screwlab.lessons.latexfmt import num, vec
 from screwlab.lessons.lesson import Lesson
 from screwlab.primitives import ChainView, WrenchView
-
-import screwcore as sc
 
 G = 10.0  # m/s², rounded for hand work in the exercises
 ROBOTS = {  # key: (robot name, drawing scale, m of force arrow per N, m of torque arrow per N·m)

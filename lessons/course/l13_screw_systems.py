@@ -5,14 +5,14 @@ from __future__ import annotations
 import math
 
 import numpy as np
+
+import screwcore as sc
 from screwlab.lessons import params as rp
 from screwlab.lessons import views
 from screwlab.lessons.exercise import Exercise
 from screwlab.lessons.latexfmt import num, vec
 from screwlab.lessons.lesson import Lesson
 from screwlab.primitives import ScrewAxesView, ScrewAxisView, style
-
-import screwcore as sc
 
 SURFACE_LINES = 48
 PHIS = (30.0, 45.0, 60.0, 120.0, 135.0, 150.0)

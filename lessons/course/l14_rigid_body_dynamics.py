@@ -5,6 +5,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
+
+import screwcore as sc
 from screwlab.lessons import params as rp
 from screwlab.lessons import views
 from screwlab.lessons.course._kinematics import translation
@@ -12,8 +14,6 @@ from screwlab.lessons.exercise import Exercise
 from screwlab.lessons.latexfmt import WRENCH, mat, num, vec
 from screwlab.lessons.lesson import Lesson
 from screwlab.primitives import ScrewAxisView, WrenchView
-
-import screwcore as sc
 
 MOMENTUM = ("J_x", "J_y", "J_z", "l_x", "l_y", "l_z")
 HEIGHT = 1.3  # m: the fixed frame of the scene sits this high above the floor grid

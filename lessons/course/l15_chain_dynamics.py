@@ -5,6 +5,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
+
+import screwcore as sc
 from screwlab.lessons import params as rp
 from screwlab.lessons import views
 from screwlab.lessons.course._kinematics import translation
@@ -12,8 +14,6 @@ from screwlab.lessons.exercise import Exercise
 from screwlab.lessons.latexfmt import mat, num, vec
 from screwlab.lessons.lesson import Lesson
 from screwlab.primitives import ChainView, WrenchView
-
-import screwcore as sc
 
 G = 9.81
 GRAVITY = (0.0, -G, 0.0)  # the arm moves in the x–y plane with y up

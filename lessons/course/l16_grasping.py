@@ -3,13 +3,13 @@
 from __future__ import annotations
 
 import numpy as np
+
+import screwcore as sc
 from screwlab.lessons import params as rp
 from screwlab.lessons import views
 from screwlab.lessons.exercise import Exercise
 from screwlab.lessons.latexfmt import WRENCH, num, vec
 from screwlab.lessons.lesson import Lesson
-
-import screwcore as sc
 
 HALF = 0.5  # the scene's object: a cube of side 1 m centred on the origin
 LENGTH = 0.5  # characteristic length for the closure margin (moments / L)

@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import numpy as np
+
+import screwcore as sc
 from screwlab.lessons import params as rp
 from screwlab.lessons import views
 from screwlab.lessons.course._kinematics import yaw_pose
@@ -10,8 +12,6 @@ from screwlab.lessons.exercise import Exercise
 from screwlab.lessons.latexfmt import WRENCH, num, vec
 from screwlab.lessons.lesson import Lesson
 from screwlab.primitives import FrameView, ScrewAxesView, ScrewAxisView, WrenchView
-
-import screwcore as sc
 
 DESIGN = sc.stewart_platform()
 NEAR_SINGULAR = 0.02  # a platform twist counts as "nearly free" when σ_min < 2 % of σ_max

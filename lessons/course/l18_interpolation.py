@@ -5,6 +5,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
+
+import screwcore as sc
 from screwlab.lessons import params as rp
 from screwlab.lessons import views
 from screwlab.lessons.course._kinematics import Z, screw_pose, translation, yaw_pose, yaw_tilt_pose
@@ -12,8 +14,6 @@ from screwlab.lessons.exercise import Exercise
 from screwlab.lessons.latexfmt import XYZ, mat, num, vec
 from screwlab.lessons.lesson import Lesson
 from screwlab.primitives import ScrewAxisView
-
-import screwcore as sc
 
 ANGLES = (90.0, 60.0, 120.0, -90.0, 45.0)
 FRACTIONS = (0.25, 0.5, 0.75)
