@@ -10,6 +10,8 @@ from typing import TYPE_CHECKING, Any
 
 import viser
 
+from . import viser_adapter
+
 if TYPE_CHECKING:
     from .server import App
 
@@ -154,7 +156,7 @@ class Page:
             self.closed = True
             for h in [*reversed(self._owned), self.panel, self.root]:
                 try:
-                    if not getattr(getattr(h, "_impl", None), "removed", False):
+                    if not viser_adapter.is_removed(h):
                         h.remove()
                 except Exception:
                     log.debug("remove failed for %r", h, exc_info=True)

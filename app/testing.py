@@ -23,6 +23,8 @@ import viser
 import websockets
 from websockets.asyncio.client import connect
 
+from . import viser_adapter
+
 ROOT = Path(__file__).resolve().parent.parent
 
 CAMERA = {
@@ -86,7 +88,7 @@ class FakeBrowser:
 
     def set_gui(self, handle, value) -> None:
         """Change a GUI input (or click a button with value=True) as the browser's panel would."""
-        self.send({"type": "GuiUpdateMessage", "uuid": handle._impl.uuid, "updates": {"value": value}})
+        self.send({"type": "GuiUpdateMessage", "uuid": viser_adapter.gui_uuid(handle), "updates": {"value": value}})
 
     def close(self) -> None:
         """Close the connection; the reading loop then ends and so does the thread."""

@@ -15,8 +15,9 @@ import pytest
 import yaml
 
 import screwcore as sc
+from screwlab import viser_adapter
 from screwlab.pages.robot_debug import DEPENDENT, LINT_ERROR
-from screwlab.primitives import style
+from screwlab.primitives import palette
 from screwlab.testing import open_tab, wait_for
 from tests.conftest import UR5_M, UR5_S
 from tests.scene_util import drawn_screws, world_pose
@@ -94,7 +95,7 @@ def shift(axis: str, x: float) -> np.ndarray:
 
 def upload(browser, handle, name: str, content: bytes) -> None:
     """Send a file to an upload button, as the browser does (start message, then its one part)."""
-    tid, src = uuid.uuid4().hex, handle._impl.uuid
+    tid, src = uuid.uuid4().hex, viser_adapter.gui_uuid(handle)
     start = {"source_component_uuid": src, "transfer_uuid": tid, "filename": name, "mime_type": "text/plain"}
     browser.send({"type": "FileTransferStartUpload", **start, "part_count": 1, "size_bytes": len(content)})
     part = {"source_component_uuid": src, "transfer_uuid": tid, "part_index": 0, "content": content}
@@ -218,7 +219,7 @@ def test_singular_ur5_wrist_highlights_the_dependent_joints(app, tab):
     colors = drawn_screws(tab, p.chain).colors
     dependent = [i for i in range(6) if tuple(colors[i]) == DEPENDENT]
     assert dependent == [1, 2, 3, 5]
-    assert tuple(colors[0]) == style.ROTATION and tuple(colors[4]) == style.ROTATION
+    assert tuple(colors[0]) == palette.ROTATION and tuple(colors[4]) == palette.ROTATION
     text = p.jacobian_readout.content
     assert "singular" in text and "parallel" in text and "2, 3, 4 and 6" in text
     assert "dependent" in drawn_screws(tab, p.chain).labels[5]

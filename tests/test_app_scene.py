@@ -10,7 +10,8 @@ import numpy as np
 import pytest
 
 import screwcore as sc
-from screwlab.primitives import style
+from screwlab import viser_adapter
+from screwlab.primitives import palette
 from screwlab.testing import wait_for
 from tests.conftest import UR5_M, UR5_S
 from tests.scene_util import drawn_screws, to_world, world_pose
@@ -30,8 +31,8 @@ def _bytes(x):
 def snapshot(client) -> dict[str, tuple]:
     """Every scene node of this tab: name -> (props, pose, visibility), comparable with ==."""
     out = {}
-    for name, h in dict(client.scene._handle_from_node_name).items():
-        impl = h._impl
+    for name, h in viser_adapter.scene_nodes(client.scene).items():
+        impl = viser_adapter.node_state(h)
         props = tuple((k, _bytes(v)) for k, v in sorted(vars(impl.props).items()))
         out[name] = (props, _bytes(impl.wxyz), _bytes(impl.position), impl.visible)
     return out
@@ -82,7 +83,7 @@ def test_hinge_axis_passes_through_its_point_along_z(app, tab):
     assert abs(abs(d[2]) - 1) < TOL
     label = node(tab, p, "axis", "label0").text
     assert "h = 0" in label and "3 rad/s" in label
-    assert tuple(node(tab, p, "axis", "arrows").colors[0]) == style.ROTATION
+    assert tuple(node(tab, p, "axis", "arrows").colors[0]) == palette.ROTATION
 
 
 def test_hinge_field_arrow_at_origin_points_along_minus_y(app, tab):
@@ -129,7 +130,7 @@ def test_pure_translation_is_a_free_arrow_not_a_line(app, tab):
     assert np.allclose(arrow[0], [0, 2, 0], atol=TOL)  # starts at q, where the user put it
     d = arrow[1] - arrow[0]
     assert np.allclose(d / np.linalg.norm(d), [1, 0, 0], atol=TOL)
-    assert tuple(node(tab, p, "axis", "arrows").colors[0]) == style.TRANSLATION
+    assert tuple(node(tab, p, "axis", "arrows").colors[0]) == palette.TRANSLATION
     assert "h = ∞" in node(tab, p, "axis", "label0").text
     # every field arrow is the same velocity v = 2 x̂
     f = np.asarray(node(tab, p, "field", "arrows").points, dtype=float)

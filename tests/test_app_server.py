@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 import screwcore as sc
-from screwlab import cli
+from screwlab import cli, viser_adapter
 from screwlab.page import PAGES, Page
 from screwlab.server import App
 from screwlab.testing import open_tab, wait_for
@@ -68,11 +68,11 @@ def test_home_buttons_and_home_button_navigate_and_clean_up(make_app):
     page = wait_for(lambda: app.page(c) if app.page(c).key == "playground" else None)
     assert page.key == "playground"
     assert any(n.startswith("/playground/") for n in snapshot(c))
-    assert home.panel._impl.removed
+    assert viser_adapter.is_removed(home.panel)
     b.set_gui(app._nav[c.client_id], True)  # the Home button
     wait_for(lambda: app.page(c).key == "home")
     assert not any(n.startswith("/playground") for n in snapshot(c))
-    assert page.panel._impl.removed and page.closed
+    assert viser_adapter.is_removed(page.panel) and page.closed
 
 
 def test_two_tabs_have_their_own_state(make_app):

@@ -12,6 +12,7 @@ import re
 import numpy as np
 import pytest
 
+from screwlab import viser_adapter
 from screwlab.lessons import catalog, mathtext
 from screwlab.lessons.exercise import Exercise, Feedback
 from screwlab.lessons.latexfmt import typed
@@ -98,10 +99,10 @@ def test_parameters_come_from_the_rng(cls, ex):
 
 def _scene_digest(scene, root: str, lesson) -> str:
     h = hashlib.sha256()
-    for name, handle in sorted(scene._handle_from_node_name.items()):
+    for name, handle in sorted(viser_adapter.scene_nodes(scene).items()):
         if not name.startswith(root):
             continue
-        impl = handle._impl
+        impl = viser_adapter.node_state(handle)
         h.update(name.encode())
         for v in (impl.wxyz, impl.position, impl.visible):
             h.update(np.asarray(v, dtype=float).tobytes())
@@ -162,5 +163,5 @@ def test_lesson_builds_and_every_control_changes_the_scene(cls, server):
     finally:
         lesson.close()
     assert server.scene.get_handle_by_name(root) is None
-    assert not [n for n in server.scene._handle_from_node_name if n.startswith(root)]
-    assert all(getattr(g._impl, "removed", True) for g in lesson._gui_handles)
+    assert not [n for n in viser_adapter.scene_nodes(server.scene) if n.startswith(root)]
+    assert all(viser_adapter.is_removed(g) for g in lesson._gui_handles)

@@ -11,6 +11,7 @@ import msgspec
 import pytest
 import zstandard
 
+from screwlab import viser_adapter
 from screwlab.lessons import catalog
 from screwlab.lessons.export import NOTE, export_lesson
 from screwlab.lessons.latexfmt import typed
@@ -105,7 +106,7 @@ def test_lesson_page_exercise_progress_and_navigation(app):
     old_line = page.lesson.axis.lines
     click(page.next_button)
     nxt = app.page(tab)
-    assert nxt.lesson_cls.id == "pitch" and old_line._impl.removed and page.lesson.closed
+    assert nxt.lesson_cls.id == "pitch" and viser_adapter.is_removed(old_line) and page.lesson.closed
     assert "1 of" in nxt.progress_md.content
     click(nxt.previous_button)
     assert app.page(tab).lesson_cls.id == "twists"

@@ -9,8 +9,9 @@ import numpy as np
 
 import screwcore as sc
 
+from .. import viser_adapter
 from ..page import Page, register_page
-from ..primitives import ScrewAxisView, ScrewMotionView, TwistView, VelocityFieldView, style
+from ..primitives import ScrewAxisView, ScrewMotionView, TwistView, VelocityFieldView, formatting
 
 
 @register_page
@@ -104,7 +105,7 @@ class TwistPlayground(Page):
         self.motion_view.compute_shape(V, q, P)
         # nothing above drew; now draw (a bad input raised before any handle changed)
         self.V = V
-        with style.atomic(self.scene):
+        with viser_adapter.atomic(self.scene):
             self.axis_view.update(axis, anchor=q)
             self.twist_view.update(V, body_point=P)
             self.field_view.draw(field)
@@ -140,12 +141,12 @@ class TwistPlayground(Page):
         P = np.asarray(self.body_point.value, dtype=float)
         vP = sc.point_velocity(V, P)
         lines = [
-            f"**V = (ω, v)** = {style.vec(V[:3])} rad/s, {style.vec(V[3:])} m/s",
-            f"**pitch h** = {style.pitch_text(float(axis.pitch))}",
-            f"**axis**: through {style.vec(axis.point)} along {style.vec(axis.direction)}",
-            f"**magnitude** = {style.num(float(axis.magnitude))}",
-            f"**v_P** = v + ω × P = {style.vec(vP)} m/s",
-            f"field: {self.field_view.count} arrows, fastest {style.num(self.field_view.max_speed)} m/s",
+            f"**V = (ω, v)** = {formatting.vec(V[:3])} rad/s, {formatting.vec(V[3:])} m/s",
+            f"**pitch h** = {formatting.pitch_text(float(axis.pitch))}",
+            f"**axis**: through {formatting.vec(axis.point)} along {formatting.vec(axis.direction)}",
+            f"**magnitude** = {formatting.num(float(axis.magnitude))}",
+            f"**v_P** = v + ω × P = {formatting.vec(vP)} m/s",
+            f"field: {self.field_view.count} arrows, fastest {formatting.num(self.field_view.max_speed)} m/s",
         ]
         self.readout.content = "  \n".join(lines)
 

@@ -11,8 +11,9 @@ import numpy as np
 import screwcore as sc
 from screwcore import geometry
 
+from .. import viser_adapter
 from ..page import Page, register_page
-from ..primitives import ChainState, ChainView, MovingScrewAxisView, VelocityFieldView, style
+from ..primitives import ChainState, ChainView, MovingScrewAxisView, VelocityFieldView, formatting
 from ..primitives.chain import chain_state, robot_size
 
 DEFAULT_RANGE = {"revolute": math.pi, "prismatic": 1.0}  # slider half-range for an unlimited joint
@@ -65,7 +66,7 @@ class RobotView(Page):
         rates0 = np.full(n, 0.5) if rates is None else np.asarray(rates, dtype=float)
         self.build_gui(theta0, rates0, field_density)
         self.build_scene(field_density)
-        self.put = style.Assigner()
+        self.put = viser_adapter.Assigner()
         self.connect()
         with self.lock:
             self.update_layers()
@@ -169,7 +170,7 @@ class RobotView(Page):
 
     def update(self) -> None:
         state = self.compute()
-        with style.atomic(self.scene):
+        with viser_adapter.atomic(self.scene):
             self.draw(state)
         self.show_readout(state)
 
@@ -208,15 +209,16 @@ class RobotView(Page):
         p = c.T[:3, 3]
         lines = [
             f"**{self.robot.name}**: {self.robot.dof} joints ({', '.join(sorted(set(self.robot.joint_types)))})",
-            f"**tool position** = {style.vec(p)} m",
-            f"**σ_min(J_s)** = {style.num(c.sigma_min)} · **condition** = {style.num(c.condition)}"
+            f"**tool position** = {formatting.vec(p)} m",
+            f"**σ_min(J_s)** = {formatting.num(c.sigma_min)} · **condition** = {formatting.num(c.condition)}"
             + (" · **singular**: the joint screws are dependent" if c.singular else ""),
         ]
         if state.V_s is None:
             lines.append("**V_s = J_s θ̇** = 0 (all joint rates are zero)")
         else:
-            lines.append(f"**V_s = J_s θ̇** = {style.vec(state.V_s[:3])} rad/s, {style.vec(state.V_s[3:])} m/s")
-            lines.append(f"its pitch h = {style.pitch_text(float(state.axis.pitch))}")
+            w, v = formatting.vec(state.V_s[:3]), formatting.vec(state.V_s[3:])
+            lines.append(f"**V_s = J_s θ̇** = {w} rad/s, {v} m/s")
+            lines.append(f"its pitch h = {formatting.pitch_text(float(state.axis.pitch))}")
         for w in self.robot.warnings[:3]:
             lines.append(f"⚠ {w}")
         self.put(self.readout, "content", "  \n".join(lines))

@@ -10,8 +10,9 @@ import numpy as np
 import screwcore as sc
 from screwcore import geometry
 
+from .. import viser_adapter
 from ..page import Page, register_page
-from ..primitives import ScrewAxisView, TwistView, WrenchView, style
+from ..primitives import ScrewAxisView, TwistView, WrenchView, formatting
 
 
 @register_page
@@ -73,7 +74,7 @@ class WrenchPlayground(Page):
 
     def update(self) -> None:
         F, V = self.compute()
-        with style.atomic(self.scene):
+        with viser_adapter.atomic(self.scene):
             self.wrench_view.update(F, self.point.value, self.force.value, self.couple.value)
             shown = V is not None
             self.twist_axis.visible = self.twist_view.visible = shown
@@ -87,14 +88,13 @@ class WrenchPlayground(Page):
         F, V = self.F, self.V
         axis = geometry.wrench_axis(F)
         lines = [
-            f"**F = (m, f)** = {style.vec(F[:3])} N·m, {style.vec(F[3:])} N",
-            f"**pitch** h = f·m / |f|² = {style.pitch_text(float(axis.pitch), 'm')}",
-            f"**axis**: through {style.vec(axis.point)} along {style.vec(axis.direction)}",
+            f"**F = (m, f)** = {formatting.vec(F[:3])} N·m, {formatting.vec(F[3:])} N",
+            f"**pitch** h = f·m / |f|² = {formatting.pitch_text(float(axis.pitch), 'm')}",
+            f"**axis**: through {formatting.vec(axis.point)} along {formatting.vec(axis.direction)}",
         ]
         if math.isinf(float(axis.pitch)):
-            lines[-1] = (
-                f"**pure couple** about {style.vec(axis.direction)}, |m| = {style.num(float(axis.magnitude))} N·m"
-            )
+            about, size = formatting.vec(axis.direction), formatting.num(float(axis.magnitude))
+            lines[-1] = f"**pure couple** about {about}, |m| = {size} N·m"
         if V is not None:
-            lines.append(f"**power** V∘F = ω·m + v·f = {style.num(float(sc.reciprocal_product(V, F)))} W")
+            lines.append(f"**power** V∘F = ω·m + v·f = {formatting.num(float(sc.reciprocal_product(V, F)))} W")
         self.readout.content = "  \n".join(lines)

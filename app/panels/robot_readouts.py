@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 
-from ..primitives import style
+from ..primitives import formatting
 
 REFERENCE_TOL = 1e-6  # a position error (m) or orientation error (rad) above this is a mismatch
 
@@ -23,12 +23,12 @@ def jacobian_table(names, J, dependent=(), body: bool = False) -> str:
         label = f"{i + 1} {name}"
         if i in dependent:
             label = f"**{label} ⚠**"
-        rows.append("| " + " | ".join([label, *(style.num(float(x)) for x in J[:, i])]) + " |")
+        rows.append("| " + " | ".join([label, *(formatting.num(float(x)) for x in J[:, i])]) + " |")
     return "\n".join([head, *rows])
 
 
 def singularity_text(report, sigma_min: float, condition: float) -> str:
-    lines = [f"**σ_min(J)** = {style.num(sigma_min)} · **condition number** = {style.num(condition)}"]
+    lines = [f"**σ_min(J)** = {formatting.num(sigma_min)} · **condition number** = {formatting.num(condition)}"]
     if report.singular:
         lines.append(
             f"**singular**: rank {report.rank} of {report.full_rank}. {_sentence(report.message)} "
@@ -76,4 +76,4 @@ def lint_text(findings, warnings=()) -> str:
 
 def screw_label(name: str, omega, q, mark: str = "") -> str:
     """The text before 'h = ...' in a joint screw's label: its name, ω and a point q on its axis."""
-    return f"{name}  ω = {style.vec(np.asarray(omega))}  q = {style.vec(np.asarray(q))}{mark}"
+    return f"{name}  ω = {formatting.vec(np.asarray(omega))}  q = {formatting.vec(np.asarray(q))}{mark}"

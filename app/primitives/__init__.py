@@ -1,8 +1,10 @@
 """Scene primitives: small classes that own their viser handles, built once and updated by assignment.
 
-Each takes a scene (client.scene) and a node-name prefix; `update(...)` takes screwcore results.
+Each takes a scene (client.scene) and a node-name prefix; `update(...)` takes screwcore results. Beside them:
+palette (colours), formatting (readout text), quaternions (wxyz of rotations), shapes (small meshes), layer.
 """
 
+from .batched import ArrowsView, PointsView, PolylineView
 from .chain import ChainState, ChainView, chain_state
 from .field import VelocityFieldView
 from .frame import FrameView
@@ -12,10 +14,13 @@ from .twist import TwistView
 from .wrench import WrenchView
 
 __all__ = [
+    "ArrowsView",
     "ChainState",
     "ChainView",
     "FrameView",
     "MovingScrewAxisView",
+    "PointsView",
+    "PolylineView",
     "ScrewAxesView",
     "ScrewAxisView",
     "ScrewMotionView",

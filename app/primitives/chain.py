@@ -11,7 +11,8 @@ import screwcore as sc
 from screwcore import geometry
 from screwcore.robots.configuration import configuration, tool_jacobian
 
-from . import style
+from .. import viser_adapter
+from . import palette, quaternions, shapes
 from .frame import FrameView
 from .screw_axis import ScrewAxisView
 
@@ -98,7 +99,7 @@ class ChainView:
         size = robot_size(robot)
         self.radius = 0.025 * size
         self.root = scene.add_frame(prefix, show_axes=False)
-        cyl = style.unit_cylinder()
+        cyl = shapes.unit_cylinder()
         self.links = scene.add_batched_meshes_simple(
             f"{prefix}/links",
             cyl.vertices,
@@ -106,12 +107,12 @@ class ChainView:
             np.tile([1.0, 0, 0, 0], (n + 1, 1)),
             np.zeros((n + 1, 3)),
             batched_scales=np.zeros((n + 1, 3)),
-            batched_colors=np.array(style.LINK),
+            batched_colors=np.array(palette.LINK),
             lod="off",
         )
         self.base = scene.add_box(
             f"{prefix}/base",
-            color=style.LINK,
+            color=palette.LINK,
             dimensions=(6 * self.radius, 6 * self.radius, 2 * self.radius),
             position=(0, 0, -self.radius),
         )
@@ -131,19 +132,19 @@ class ChainView:
             self.joint_meshes.append(
                 scene.add_box(
                     f"{body}/joint",
-                    color=style.PRISMATIC,
+                    color=palette.PRISMATIC,
                     dimensions=tuple(np.array((3.0, 3.0, 6.0)) * self.radius),
                     position=T[:3, 3],
-                    wxyz=style.wxyz(T[:3, :3]),
+                    wxyz=quaternions.wxyz(T[:3, :3]),
                 )
                 if prismatic
                 else scene.add_cylinder(
                     f"{body}/joint",
                     radius=1.8 * self.radius,
                     height=4.0 * self.radius,
-                    color=style.REVOLUTE,
+                    color=palette.REVOLUTE,
                     position=T[:3, 3],
-                    wxyz=style.wxyz(T[:3, :3]),
+                    wxyz=quaternions.wxyz(T[:3, :3]),
                 )
             )
             view = ScrewAxisView(
@@ -162,14 +163,14 @@ class ChainView:
         self.ellipsoid = scene.add_icosphere(
             f"{self.ee.frame.name}/ellipsoid",
             radius=1.0,
-            color=style.ELLIPSOID,
+            color=palette.ELLIPSOID,
             opacity=0.35,
             subdivisions=3,
             cast_shadow=False,
         )
         self.mode = "space"
         self.highlight: dict[int, tuple[int, int, int]] = {}
-        self.put = style.Assigner()
+        self.put = viser_adapter.Assigner()
         self.set_mode(screws)
 
     def set_mode(self, mode: str) -> None:
@@ -228,7 +229,7 @@ class ChainView:
         R_local = s.T[:3, :3].T @ R_ell  # the ellipsoid hangs below the end-effector frame
         # one quaternion conversion for the joint motions and the ellipsoid
         n = len(s.motions)
-        q = style.wxyz(np.concatenate([s.motions[:, :3, :3], R_local[None]], axis=0))
+        q = quaternions.wxyz(np.concatenate([s.motions[:, :3, :3], R_local[None]], axis=0))
         put = self.put
         for k in range(n):
             put.props(self.bodies[k + 1], position=s.motions[k, :3, 3], wxyz=q[k])

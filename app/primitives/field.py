@@ -9,9 +9,10 @@ import numpy as np
 import screwcore as sc
 from screwcore import geometry
 
-from . import style
+from .. import viser_adapter
+from . import palette
+from .layer import Layer
 from .screw_axis import ScrewAxisView
-from .style import Layer
 
 
 class FieldData(NamedTuple):
@@ -44,7 +45,7 @@ class VelocityFieldView(Layer):
         self.arrows = scene.add_arrows(f"{prefix}/arrows", np.zeros((n, 2, 3)), np.zeros((n, 3), dtype=np.uint8))
         self.axis = ScrewAxisView(scene, f"{prefix}/axis", length=4 * self.extent) if axis else None
         self.data: FieldData | None = None
-        self.put = style.Assigner()
+        self.put = viser_adapter.Assigner()
 
     @property
     def count(self) -> int:
@@ -63,12 +64,12 @@ class VelocityFieldView(Layer):
         spacing = 2 * d.extent / max(d.density - 1, 1)
         k = 0.9 * spacing / d.max_speed if d.max_speed > 0 else 0.0
         points = np.stack([d.grid, d.grid + d.velocities * k], axis=1)
-        with style.atomic(self.scene):
+        with viser_adapter.atomic(self.scene):
             if d.density != self.density or d.extent != self.extent or self.data is None:
                 self.arrows.shaft_radius = 0.025 * spacing
                 self.arrows.head_radius = 0.08 * spacing
                 self.arrows.head_length = 0.25 * spacing
-            self.put.props(self.arrows, points=points, colors=style.speed_colors(d.speed))
+            self.put.props(self.arrows, points=points, colors=palette.speed_colors(d.speed))
         self.extent, self.density, self.data = d.extent, d.density, d
         if self.axis is not None:
             self.axis.update(d.axis)

@@ -9,7 +9,7 @@ import numpy as np
 import screwcore as sc
 from screwcore import geometry
 
-from . import style
+from . import palette, quaternions, shapes
 
 
 class ScrewMotionView:
@@ -34,23 +34,23 @@ class ScrewMotionView:
         self.bolt_length = bolt_length
         self.motion_root = scene.add_frame(f"{prefix}/motion", show_axes=False, visible=visible)
         self.path_root = scene.add_frame(f"{prefix}/path", show_axes=False, visible=visible)
-        cyl = style.unit_cylinder()
+        cyl = shapes.unit_cylinder()
         self.bolt = scene.add_mesh_simple(
-            f"{prefix}/motion/bolt", cyl.vertices, cyl.faces, color=style.BOLT, scale=(0.1, 0.1, bolt_length)
+            f"{prefix}/motion/bolt", cyl.vertices, cyl.faces, color=palette.BOLT, scale=(0.1, 0.1, bolt_length)
         )
-        shape = style.nut() if body == "nut" else style.unit_box()
+        shape = shapes.nut() if body == "nut" else shapes.unit_box()
         self.body = scene.add_mesh_simple(
             f"{prefix}/motion/body",
             shape.vertices,
             shape.faces,
-            color=style.BODY,
+            color=palette.BODY,
             scale=1.0 if body == "nut" else (0.5, 0.35, 0.25),
             flat_shading=True,
         )
         self.path = scene.add_line_segments(
-            f"{prefix}/path/line", np.zeros((samples - 1, 2, 3)), np.array(style.PATH), thickness=0.015
+            f"{prefix}/path/line", np.zeros((samples - 1, 2, 3)), np.array(palette.PATH), thickness=0.015
         )
-        self.marker = scene.add_icosphere(f"{prefix}/path/marker", radius=0.05, color=style.PATH)
+        self.marker = scene.add_icosphere(f"{prefix}/path/marker", radius=0.05, color=palette.PATH)
         self.pose: np.ndarray | None = None
 
     @property
@@ -79,8 +79,8 @@ class ScrewMotionView:
         """Redraw everything for the screw S (bolt, path) and the current θ (body, marker)."""
         T0, path = self.compute_shape(S, home, body_point)
         self.bolt.position = T0[:3, 3]
-        self.bolt.wxyz = style.wxyz(T0[:3, :3])
-        self.path.points = style.polyline(path)
+        self.bolt.wxyz = quaternions.wxyz(T0[:3, :3])
+        self.path.points = shapes.polyline(path)
         self._S, self._T0, self._point = np.asarray(S, dtype=float), T0, np.asarray(body_point, dtype=float)
         self.set_theta(theta)
 
@@ -89,6 +89,6 @@ class ScrewMotionView:
         T = sc.exp_se3(self._S * theta) @ self._T0
         marker = geometry.screw_path(self._S, self._point, [theta])[0]
         self.body.position = T[:3, 3]
-        self.body.wxyz = style.wxyz(T[:3, :3])
+        self.body.wxyz = quaternions.wxyz(T[:3, :3])
         self.marker.position = marker
         self.pose = T

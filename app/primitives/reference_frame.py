@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import style
+from .. import viser_adapter
 from .frame import FrameView
-from .style import Layer
+from .layer import Layer
 
 GAP = (230, 30, 30)
 
@@ -20,7 +20,7 @@ class ReferenceFrameView(Layer):
         self.frame = FrameView(scene, f"{prefix}/frame", label, axes_length=axes_length)
         self.frame.frame.axes_radius = axes_length / 60
         self.gap = scene.add_line_segments(f"{prefix}/gap", np.zeros((1, 2, 3)), np.array(GAP), thickness=3.0)
-        self.put = style.Assigner()
+        self.put = viser_adapter.Assigner()
 
     def update(self, T_poe, T_ref) -> None:
         T_poe, T_ref = np.asarray(T_poe, dtype=float), np.asarray(T_ref, dtype=float)

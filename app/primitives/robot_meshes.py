@@ -6,8 +6,8 @@ import numpy as np
 
 import screwcore as sc
 
-from . import style
-from .style import Layer
+from . import quaternions
+from .layer import Layer
 
 
 class RobotMeshesView(Layer):
@@ -33,14 +33,16 @@ class RobotMeshesView(Layer):
                     f"{bodies[min(key + 1, n)].name}/mesh_{self.node(key)}",
                     show_axes=False,
                     position=F[:3, 3],
-                    wxyz=style.wxyz(F[:3, :3]),
+                    wxyz=quaternions.wxyz(F[:3, :3]),
                     visible=visible,
                 )
             self.links[key] = frame
             for j, (mesh, T) in enumerate(robot.meshes[key]):
                 T = np.asarray(T, dtype=float)
                 self.mesh_handles.append(
-                    scene.add_mesh_trimesh(f"{frame.name}/mesh{j}", mesh, position=T[:3, 3], wxyz=style.wxyz(T[:3, :3]))
+                    scene.add_mesh_trimesh(
+                        f"{frame.name}/mesh{j}", mesh, position=T[:3, 3], wxyz=quaternions.wxyz(T[:3, :3])
+                    )
                 )
 
     @staticmethod

@@ -8,8 +8,9 @@ import numpy as np
 
 from screwcore import ScrewAxis, geometry
 
-from . import style
-from .style import Layer
+from .. import viser_adapter
+from . import formatting, palette, quaternions
+from .layer import Layer
 
 
 class ScrewAxesView(Layer):
@@ -48,13 +49,13 @@ class ScrewAxesView(Layer):
         self.names = list(names) if names is not None else ([""] * count)
         self.root = scene.add_frame(prefix, show_axes=False, visible=visible)
         zeros = np.zeros((count, 2, 3))
-        self.lines = scene.add_line_segments(f"{prefix}/lines", zeros, np.array(style.ROTATION), thickness=thickness)
+        self.lines = scene.add_line_segments(f"{prefix}/lines", zeros, np.array(palette.ROTATION), thickness=thickness)
         tip = zeros.copy()
         tip[:, 1, 2] = arrow_length
         self.arrows = scene.add_arrows(
             f"{prefix}/arrows",
             tip,
-            np.array(style.ROTATION),
+            np.array(palette.ROTATION),
             shaft_radius=thickness * 1.2,
             head_radius=thickness * 4,
             head_length=min(0.12, arrow_length * 0.4),
@@ -64,14 +65,14 @@ class ScrewAxesView(Layer):
         ]
         self.axes: ScrewAxis | None = None
         self.highlight: dict[int, tuple[int, int, int]] = {}  # axis index -> colour drawn instead of its pitch class
-        self.put = style.Assigner()
+        self.put = viser_adapter.Assigner()
 
     def label_text(self, i: int, h: float, magnitude: float) -> str:
         kind = 1 if math.isinf(h) else 0
         parts = [self.names[i]] if self.names[i] else []
-        parts.append(f"h = {style.pitch_text(h, self.units[2])}")
+        parts.append(f"h = {formatting.pitch_text(h, self.units[2])}")
         if self.show_magnitude:
-            parts.append(f"{self.magnitude_names[kind]} = {style.num(magnitude)} {self.units[kind]}")
+            parts.append(f"{self.magnitude_names[kind]} = {formatting.num(magnitude)} {self.units[kind]}")
         return "  ".join(parts)
 
     def update(self, axes: ScrewAxis, anchors=None) -> None:
@@ -102,7 +103,7 @@ class ScrewAxesView(Layer):
 
     def _colors(self) -> np.ndarray:
         return np.array(
-            [self.highlight.get(i, style.pitch_color(h)) for i, h in enumerate(self._pitch)], dtype=np.uint8
+            [self.highlight.get(i, palette.pitch_color(h)) for i, h in enumerate(self._pitch)], dtype=np.uint8
         )
 
     def refresh(self) -> None:
@@ -153,7 +154,7 @@ class MovingScrewAxisView(ScrewAxisView):
             anchor = np.asarray(anchor, dtype=float).reshape(3)
             start = anchor if translation else geometry.nearest_axis_point(point, direction, anchor)
         T = geometry.axis_frame(start, direction)
-        self.put.props(self.root, position=T[:3, 3], wxyz=style.wxyz(T[:3, :3]))
+        self.put.props(self.root, position=T[:3, 3], wxyz=quaternions.wxyz(T[:3, :3]))
         key = (translation, self.label_text(0, pitch, magnitude))
         if key != self._drawn:
             local = ScrewAxis(np.zeros(3), np.array([0.0, 0.0, 1.0]), pitch, magnitude)

@@ -6,8 +6,8 @@ import numpy as np
 
 import screwcore as sc
 
-from . import style
-from .style import Layer
+from . import formatting, palette
+from .layer import Layer
 
 _TINY = 1e-12
 
@@ -33,7 +33,7 @@ class _Arrow:
             end = start + vector * scale
             self.handle.points = np.stack([start, end])[None]
             self.label.position = end
-            self.label.text = f"{self.text} = {style.vec(vector)} {unit}"
+            self.label.text = f"{self.text} = {formatting.vec(vector)} {unit}"
 
 
 class TwistView(Layer):
@@ -44,10 +44,10 @@ class TwistView(Layer):
         self.scene = scene
         self.scale = scale
         self.root = scene.add_frame(prefix, show_axes=False, visible=visible)
-        self.omega = _Arrow(scene, f"{prefix}/omega", "ω", style.OMEGA, radius)
-        self.v = _Arrow(scene, f"{prefix}/v", "v", style.VELOCITY, radius)
-        self.v_point = _Arrow(scene, f"{prefix}/v_point", "v_P", style.POINT_VELOCITY, radius)
-        self.point = scene.add_icosphere(f"{prefix}/point", radius=radius * 2.5, color=style.POINT_VELOCITY)
+        self.omega = _Arrow(scene, f"{prefix}/omega", "ω", palette.OMEGA, radius)
+        self.v = _Arrow(scene, f"{prefix}/v", "v", palette.VELOCITY, radius)
+        self.v_point = _Arrow(scene, f"{prefix}/v_point", "v_P", palette.POINT_VELOCITY, radius)
+        self.point = scene.add_icosphere(f"{prefix}/point", radius=radius * 2.5, color=palette.POINT_VELOCITY)
 
     def update(self, V, reference=(0.0, 0.0, 0.0), body_point=None) -> None:
         V = np.asarray(V, dtype=float)

@@ -8,9 +8,9 @@ import numpy as np
 
 from screwcore import geometry
 
-from . import style
+from . import formatting, palette, quaternions, shapes
+from .layer import Layer
 from .screw_axis import ScrewAxisView
-from .style import Layer
 
 _TINY = 1e-12
 
@@ -28,28 +28,28 @@ class WrenchView(Layer):
         self.force = scene.add_arrows(
             f"{prefix}/force",
             np.array([[[0, 0, 0], [0, 0, 1.0]]]),
-            np.array(style.FORCE),
+            np.array(palette.FORCE),
             shaft_radius=0.02,
             head_radius=0.06,
             head_length=0.15,
         )
         self.line = scene.add_line_segments(
-            f"{prefix}/line_of_action", np.zeros((1, 2, 3)), np.array(style.FORCE), thickness=0.006
+            f"{prefix}/line_of_action", np.zeros((1, 2, 3)), np.array(palette.FORCE), thickness=0.006
         )
         self.force_label = scene.add_label(f"{prefix}/force_label", "f", font_screen_scale=0.8)
         # The couple glyph: a 300° arc about local z ending in an arrowhead, posed with z along c.
         self.couple = scene.add_frame(f"{prefix}/couple", show_axes=False)
         r = 0.3
-        arc = style.arc(r, 0.0, math.radians(300))
+        arc = shapes.arc(r, 0.0, math.radians(300))
         self.couple_arc = scene.add_line_segments(
-            f"{prefix}/couple/arc", style.polyline(arc), np.array(style.COUPLE), thickness=0.02
+            f"{prefix}/couple/arc", shapes.polyline(arc), np.array(palette.COUPLE), thickness=0.02
         )
         end = arc[-1]
         tangent = np.array([-math.sin(math.radians(300)), math.cos(math.radians(300)), 0.0])
         self.couple_head = scene.add_arrows(
             f"{prefix}/couple/head",
             np.array([[end - 0.01 * tangent, end + 0.12 * tangent]]),
-            np.array(style.COUPLE),
+            np.array(palette.COUPLE),
             shaft_radius=0.02,
             head_radius=0.06,
             head_length=0.12,
@@ -78,10 +78,10 @@ class WrenchView(Layer):
             self.force.points = np.stack([p, tip])[None]
             self.line.points = np.stack([p - u * self.line_length / 2, p + u * self.line_length / 2])[None]
             self.force_label.position = tip
-            self.force_label.text = f"f = {style.vec(f)} N"
+            self.force_label.text = f"f = {formatting.vec(f)} N"
         self.couple.visible = has_couple
         if has_couple:
             self.couple.position = pose[:3, 3]
-            self.couple.wxyz = style.wxyz(pose[:3, :3])
-            self.couple_label.text = f"c = {style.vec(c)} N·m"
+            self.couple.wxyz = quaternions.wxyz(pose[:3, :3])
+            self.couple_label.text = f"c = {formatting.vec(c)} N·m"
         self.axis.update(axis, anchor=p)

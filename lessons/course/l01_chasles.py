@@ -8,12 +8,11 @@ import numpy as np
 
 import screwcore as sc
 from screwlab.lessons import params as rp
-from screwlab.lessons import views
 from screwlab.lessons.course._kinematics import screw_pose, yaw_tilt_pose
 from screwlab.lessons.exercise import Exercise
 from screwlab.lessons.latexfmt import TWIST, XYZ, mat, num, vec
 from screwlab.lessons.lesson import Lesson
-from screwlab.primitives import FrameView, ScrewAxisView
+from screwlab.primitives import FrameView, PolylineView, ScrewAxisView
 
 ANGLES = (math.pi / 2, math.pi / 3, 2 * math.pi / 3, math.pi / 4, math.pi / 6)
 
@@ -171,9 +170,9 @@ as a green arrow, a direction only), and the grey curve is the helix traced by t
         self.values = self.readout()
         self.start = FrameView(self.scene, self.name("T0"), "T₀", axes_length=0.4)
         self.goal = FrameView(self.scene, self.name("T1"), "T₁", axes_length=0.4)
-        self.body = views.Pose(self.scene, self.name("T"), 0.3, box=(0.4, 0.25, 0.15))
+        self.body = FrameView(self.scene, self.name("T"), axes_length=0.3, box=(0.4, 0.25, 0.15))
         self.axis = ScrewAxisView(self.scene, self.name("axis"), length=8.0)
-        self.path = views.Polyline(self.scene, self.name("path"))
+        self.path = PolylineView(self.scene, self.name("path"))
         self.start.update(self.T0)
 
     def goal_pose(self) -> np.ndarray:

@@ -8,11 +8,10 @@ import numpy as np
 
 import screwcore as sc
 from screwlab.lessons import params as rp
-from screwlab.lessons import views
 from screwlab.lessons.exercise import Exercise
 from screwlab.lessons.latexfmt import TWIST, XYZ, num, vec
 from screwlab.lessons.lesson import Lesson
-from screwlab.primitives import ScrewAxisView, TwistView
+from screwlab.primitives import ArrowsView, PointsView, PolylineView, ScrewAxisView, TwistView, palette
 
 
 class HingeTwist(Exercise):
@@ -158,10 +157,10 @@ the path the origin point would follow over one turn. The controls start at the 
         self.values = self.readout()
         self.axis = ScrewAxisView(self.scene, self.name("axis"), length=6.0)
         self.arrows = TwistView(self.scene, self.name("twist"))
-        self.parts = views.Arrows(self.scene, self.name("v-parts"), views.PURPLE, 0.008, 0.025, 0.05)
-        self.slide = views.Arrows(self.scene, self.name("v-slide"), views.ORANGE, 0.008, 0.025, 0.05)
-        self.path = views.Polyline(self.scene, self.name("path"))
-        self.origin = views.Points(self.scene, self.name("origin"))
+        self.parts = ArrowsView(self.scene, self.name("v-parts"), palette.PURPLE, 0.008, 0.025, 0.05)
+        self.slide = ArrowsView(self.scene, self.name("v-slide"), palette.ORANGE, 0.008, 0.025, 0.05)
+        self.path = PolylineView(self.scene, self.name("path"))
+        self.origin = PointsView(self.scene, self.name("origin"))
 
     def twist(self) -> np.ndarray:
         az, el = math.radians(self.az.value), math.radians(self.el.value)

@@ -8,11 +8,10 @@ import numpy as np
 
 import screwcore as sc
 from screwlab.lessons import params as rp
-from screwlab.lessons import views
 from screwlab.lessons.exercise import Exercise
 from screwlab.lessons.latexfmt import num, vec
 from screwlab.lessons.lesson import Lesson
-from screwlab.primitives import ScrewAxisView
+from screwlab.primitives import ArrowsView, PointsView, PolylineView, ScrewAxisView, palette
 
 
 def _twist(rng, translation_chance: float = 0.0) -> np.ndarray:
@@ -154,9 +153,9 @@ straighten; set the pitch to see them become helices.
         self.duration_s = self.slider("path duration (s)", 0.5, 8.0, 0.5, 4.0)
         self.values = self.readout()
         self.axis = ScrewAxisView(self.scene, self.name("axis"), length=6.0)
-        self.paths = views.Polyline(self.scene, self.name("paths"))
-        self.points = views.Points(self.scene, self.name("points"))
-        self.vel = views.Arrows(self.scene, self.name("velocities"), views.BLUE, 0.015, 0.04, 0.08)
+        self.paths = PolylineView(self.scene, self.name("paths"))
+        self.points = PointsView(self.scene, self.name("points"))
+        self.vel = ArrowsView(self.scene, self.name("velocities"), palette.BLUE, 0.015, 0.04, 0.08)
 
     def twist(self) -> np.ndarray:
         """Origin velocity (0, 1, 0) m/s from a turn about the z-parallel axis through (-R, 0, 0),

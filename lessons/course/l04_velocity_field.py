@@ -9,11 +9,10 @@ import numpy as np
 import screwcore as sc
 from screwcore import geometry
 from screwlab.lessons import params as rp
-from screwlab.lessons import views
 from screwlab.lessons.exercise import Exercise
 from screwlab.lessons.latexfmt import num, vec
 from screwlab.lessons.lesson import Lesson
-from screwlab.primitives import ScrewAxisView, VelocityFieldView
+from screwlab.primitives import ArrowsView, PointsView, ScrewAxisView, VelocityFieldView, palette
 
 V_LABELS = ("v_{P,x}", "v_{P,y}", "v_{P,z}")
 
@@ -171,8 +170,8 @@ a grid aligned with the axis (coloured by speed). Change the pitch to tilt every
         self.values = self.readout()
         self.axis = ScrewAxisView(self.scene, self.name("axis"), length=6.0)
         self.grid_field = VelocityFieldView(self.scene, self.name("grid"), extent=2.0, density=5)
-        self.arrows = views.Arrows(self.scene, self.name("field"), views.BLUE, 0.012, 0.035, 0.07)
-        self.points = views.Points(self.scene, self.name("points"), size=0.04)
+        self.arrows = ArrowsView(self.scene, self.name("field"), palette.BLUE, 0.012, 0.035, 0.07)
+        self.points = PointsView(self.scene, self.name("points"), size=0.04)
 
     def sample_points(self, q: np.ndarray, s: np.ndarray) -> np.ndarray:
         kind = self.samples.value

@@ -9,12 +9,11 @@ import numpy as np
 import screwcore as sc
 from screwcore import geometry
 from screwlab.lessons import params as rp
-from screwlab.lessons import views
 from screwlab.lessons.course._kinematics import angle_tex
 from screwlab.lessons.exercise import Exercise
 from screwlab.lessons.latexfmt import XYZ, mat, num, vec
 from screwlab.lessons.lesson import Lesson
-from screwlab.primitives import FrameView, ScrewAxisView
+from screwlab.primitives import FrameView, PolylineView, ScrewAxisView, palette
 
 ANGLES = (math.pi / 2, math.pi, math.pi / 3, -math.pi / 2, 2 * math.pi / 3)
 # unit axes with hand-friendly components (3-4-5 triangles and the coordinate axes)
@@ -214,9 +213,9 @@ small $\theta$ with one term, then a half turn; set the pitch to 0 for a pure ro
         self.values = self.readout()
         self.axis = ScrewAxisView(self.scene, self.name("axis"), name="S", length=6.0, arrow_length=0.6)
         self.frame = FrameView(self.scene, self.name("body"), "T = exp([S]θ)", axes_length=0.45)
-        self.scene.add_box(self.name("body", "box"), views.ORANGE, dimensions=BOX, opacity=0.85)
-        self.outline = views.Polyline(self.scene, self.name("series"), views.PURPLE, thickness=2.0)
-        self.path = views.Polyline(self.scene, self.name("path"))
+        self.scene.add_box(self.name("body", "box"), palette.ORANGE, dimensions=BOX, opacity=0.85)
+        self.outline = PolylineView(self.scene, self.name("series"), palette.PURPLE, thickness=2.0)
+        self.path = PolylineView(self.scene, self.name("path"))
 
     def update(self):
         az, el = math.radians(self.az.value), math.radians(self.el.value)

@@ -7,12 +7,11 @@ import numpy as np
 import screwcore as sc
 from screwcore import geometry
 from screwlab.lessons import params as rp
-from screwlab.lessons import views
 from screwlab.lessons.course._kinematics import QUARTERS, UR5_SCALE, angles_tex, planar_3r
 from screwlab.lessons.exercise import Exercise
 from screwlab.lessons.latexfmt import TWIST, XYZ, mat, vec
 from screwlab.lessons.lesson import Lesson
-from screwlab.primitives import ChainView, ScrewAxisView, TwistView
+from screwlab.primitives import ChainView, PolylineView, ScrewAxisView, TwistView, palette
 
 MODES = ("space: columns of J_s", "body: columns of J_b (in the tool frame)")
 
@@ -199,7 +198,7 @@ the twist's screw is then that joint's column. The UR5 is drawn {scale}× enlarg
                     thickness=0.015 * extent,
                 ),
                 "twist": TwistView(self.scene, self.name(slug, "tool_twist"), scale=0.5, radius=0.006 * extent),
-                "path": views.Polyline(self.scene, self.name(slug, "path"), views.GREY, thickness=3.0),
+                "path": PolylineView(self.scene, self.name(slug, "path"), palette.GREY, thickness=3.0),
             }
             self.models[key]["chain"].ellipsoid_visible = False  # manipulability comes in lesson 9
 

@@ -10,12 +10,11 @@ import screwcore as sc
 from screwcore import geometry
 from screwcore.robots import singularity_report
 from screwlab.lessons import params as rp
-from screwlab.lessons import views
 from screwlab.lessons.course._kinematics import QUARTERS, UR5_SCALE, angles_tex, planar_3r
 from screwlab.lessons.exercise import Exercise
 from screwlab.lessons.latexfmt import TWIST, num, vec
 from screwlab.lessons.lesson import Lesson
-from screwlab.primitives import ChainView, chain_state, style
+from screwlab.primitives import ChainView, PolylineView, chain_state, palette, quaternions
 
 # The UR5's shoulder singularity with θ3 = −90°, θ4 = 0: the wrist point (where the axes of joints 5 and 6
 # meet) lies in the vertical plane through axis 1 parallel to axes 2–4, i.e. its x is 0 (θ1 = 0). With Modern
@@ -256,9 +255,9 @@ The UR5 is drawn {scale}× enlarged.
                 "drawn": drawn,
                 "chain": ChainView(self.scene, self.name(slug, "chain"), drawn),
                 "angular": self.scene.add_icosphere(
-                    self.name(slug, "angular"), radius=1.0, color=style.OMEGA, opacity=0.35, subdivisions=3
+                    self.name(slug, "angular"), radius=1.0, color=palette.OMEGA, opacity=0.35, subdivisions=3
                 ),
-                "dependent": views.Polyline(self.scene, self.name(slug, "dependent"), HIGHLIGHT, thickness=7.0),
+                "dependent": PolylineView(self.scene, self.name(slug, "dependent"), HIGHLIGHT, thickness=7.0),
             }
 
     def update(self):
@@ -280,7 +279,7 @@ The UR5 is drawn {scale}× enlarged.
             ang = m["angular"]
             ang.visible = which == ELLIPSOIDS[1]
             ang.position = tuple(state.T[:3, 3])
-            ang.wxyz = tuple(style.wxyz(R))
+            ang.wxyz = tuple(quaternions.wxyz(R))
             ang.scale = tuple(float(x) for x in np.maximum(radii * ANGULAR_SCALE, 0.02))  # a flat one stays visible
             joints = state.frames[:-1, :3, 3]
             idx = report.dependent

@@ -8,12 +8,11 @@ import numpy as np
 
 import screwcore as sc
 from screwlab.lessons import params as rp
-from screwlab.lessons import views
 from screwlab.lessons.course._kinematics import QUARTERS, UR5_SCALE, angles_tex, planar_3r, translation
 from screwlab.lessons.exercise import Exercise
 from screwlab.lessons.latexfmt import num, vec
 from screwlab.lessons.lesson import Lesson
-from screwlab.primitives import ChainView, WrenchView
+from screwlab.primitives import ArrowsView, ChainView, WrenchView
 
 G = 10.0  # m/s², rounded for hand work in the exercises
 ROBOTS = {  # key: (robot name, drawing scale, m of force arrow per N, m of torque arrow per N·m)
@@ -243,7 +242,7 @@ The UR5 is drawn {scale}× enlarged.
                 "chain": ChainView(self.scene, self.name(slug, "chain"), drawn),
                 "wrench": WrenchView(self.scene, self.name(slug, "wrench"), scale=force_scale, line_length=2.0),
                 "torques": [
-                    views.Arrows(self.scene, self.name(slug, f"torques{k}"), color, 0.015, 0.045, 0.09)
+                    ArrowsView(self.scene, self.name(slug, f"torques{k}"), color, 0.015, 0.045, 0.09)
                     for k, color in enumerate(TORQUE_COLORS)
                 ],
             }

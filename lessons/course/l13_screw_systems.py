@@ -8,11 +8,10 @@ import numpy as np
 
 import screwcore as sc
 from screwlab.lessons import params as rp
-from screwlab.lessons import views
 from screwlab.lessons.exercise import Exercise
 from screwlab.lessons.latexfmt import num, vec
 from screwlab.lessons.lesson import Lesson
-from screwlab.primitives import ScrewAxesView, ScrewAxisView, style
+from screwlab.primitives import PolylineView, ScrewAxesView, ScrewAxisView, palette
 
 SURFACE_LINES = 48
 PHIS = (30.0, 45.0, 60.0, 120.0, 135.0, 150.0)
@@ -231,7 +230,7 @@ axes parallel ($\alpha = 0$) and the cylindroid collapses into a plane of parall
             thickness=2.5,
             thickness_units="screen",
         )
-        self.nodal = views.Polyline(self.scene, self.name("nodal"), views.BLACK, thickness=3.0)
+        self.nodal = PolylineView(self.scene, self.name("nodal"), palette.BLACK, thickness=3.0)
         self.recip = [
             ScrewAxisView(
                 self.scene,
@@ -259,7 +258,7 @@ axes parallel ($\alpha = 0$) and the cylindroid collapses into a plane of parall
             return ""
         cyl = sc.cylindroid(self.gens)
         gen = sc.cylindroid_screws(cyl, np.linspace(0.0, math.pi, SURFACE_LINES, endpoint=False))
-        colors = style.speed_colors(gen.pitch - gen.pitch.min())
+        colors = palette.speed_colors(gen.pitch - gen.pitch.min())
         self.surface.points = np.stack([gen.point - 1.5 * gen.direction, gen.point + 1.5 * gen.direction], axis=1)
         self.surface.colors = np.repeat(colors[:, None, :], 2, axis=1)
         self.surface.visible = True

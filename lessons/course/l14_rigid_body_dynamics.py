@@ -8,12 +8,11 @@ import numpy as np
 
 import screwcore as sc
 from screwlab.lessons import params as rp
-from screwlab.lessons import views
 from screwlab.lessons.course._kinematics import translation
 from screwlab.lessons.exercise import Exercise
 from screwlab.lessons.latexfmt import WRENCH, mat, num, vec
 from screwlab.lessons.lesson import Lesson
-from screwlab.primitives import ScrewAxisView, WrenchView
+from screwlab.primitives import ArrowsView, FrameView, ScrewAxisView, WrenchView, palette
 
 MOMENTUM = ("J_x", "J_y", "J_z", "l_x", "l_y", "l_z")
 HEIGHT = 1.3  # m: the fixed frame of the scene sits this high above the floor grid
@@ -227,13 +226,18 @@ and carries it back, as a check.
         rig = self.name("rig")
         self.scene.add_frame(rig, show_axes=False, position=(0.0, 0.0, HEIGHT))
         self.fixed = self.scene.add_frame(self.name("rig", "fixed"), axes_length=0.3, axes_radius=0.01)
-        self.body = views.Pose(
-            self.scene, self.name("rig", "body"), 0.3, box=(0.8, 0.4, 0.2), box_color=views.GREY, opacity=0.55
+        self.body = FrameView(
+            self.scene,
+            self.name("rig", "body"),
+            axes_length=0.3,
+            box=(0.8, 0.4, 0.2),
+            box_color=palette.GREY,
+            opacity=0.55,
         )
         self.axis = ScrewAxisView(self.scene, self.name("rig", "axis"), name="spin axis", length=3.0)
-        self.omega = views.Arrows(self.scene, self.name("rig", "omega"), views.RED, 0.01, 0.03, 0.07)
-        self.ang = views.Arrows(self.scene, self.name("rig", "angular"), views.ORANGE, 0.02, 0.05, 0.1)
-        self.lin = views.Arrows(self.scene, self.name("rig", "linear"), views.GREEN, 0.02, 0.05, 0.1)
+        self.omega = ArrowsView(self.scene, self.name("rig", "omega"), palette.RED, 0.01, 0.03, 0.07)
+        self.ang = ArrowsView(self.scene, self.name("rig", "angular"), palette.ORANGE, 0.02, 0.05, 0.1)
+        self.lin = ArrowsView(self.scene, self.name("rig", "linear"), palette.GREEN, 0.02, 0.05, 0.1)
         self.wrench = WrenchView(self.scene, self.name("rig", "wrench"), scale=F_SCALE, line_length=3.0)
 
     def state(self) -> dict:

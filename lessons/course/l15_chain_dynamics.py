@@ -8,12 +8,11 @@ import numpy as np
 
 import screwcore as sc
 from screwlab.lessons import params as rp
-from screwlab.lessons import views
 from screwlab.lessons.course._kinematics import translation
 from screwlab.lessons.exercise import Exercise
 from screwlab.lessons.latexfmt import mat, num, vec
 from screwlab.lessons.lesson import Lesson
-from screwlab.primitives import ChainView, WrenchView
+from screwlab.primitives import ArrowsView, ChainView, PointsView, PolylineView, WrenchView, palette
 
 G = 9.81
 GRAVITY = (0.0, -G, 0.0)  # the arm moves in the x–y plane with y up
@@ -220,10 +219,10 @@ what is left is a pure reaction, reciprocal to $S_j$. With damping a couple $\ta
         self.view = ChainView(self.scene, self.name("arm", "chain"), ROBOT)
         self.view.ellipsoid_visible = False
         self.view.screws_visible = False
-        self.coms = views.Points(self.scene, self.name("arm", "coms"), views.BLACK, 0.08)
-        self.trail = views.Polyline(self.scene, self.name("arm", "trail"), views.PURPLE, thickness=2.0)
+        self.coms = PointsView(self.scene, self.name("arm", "coms"), palette.BLACK, 0.08)
+        self.trail = PolylineView(self.scene, self.name("arm", "trail"), palette.PURPLE, thickness=2.0)
         self.wrench = WrenchView(self.scene, self.name("arm", "wrench"), scale=0.02, line_length=4.0)
-        self.gravity = views.Arrows(self.scene, self.name("arm", "gravity"), views.GREY, 0.02, 0.06, 0.15)
+        self.gravity = ArrowsView(self.scene, self.name("arm", "gravity"), palette.GREY, 0.02, 0.06, 0.15)
         self.gravity.update((-1.6, -0.2, 0.0), (0.0, -0.6, 0.0))
         self.scene.add_label(self.name("arm", "gravity-label"), "g", position=(-1.6, -0.9, 0.0))
         self._settings = None

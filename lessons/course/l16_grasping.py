@@ -6,10 +6,10 @@ import numpy as np
 
 import screwcore as sc
 from screwlab.lessons import params as rp
-from screwlab.lessons import views
 from screwlab.lessons.exercise import Exercise
 from screwlab.lessons.latexfmt import WRENCH, num, vec
 from screwlab.lessons.lesson import Lesson
+from screwlab.primitives import ArrowsView, PointsView, PolylineView, palette
 
 HALF = 0.5  # the scene's object: a cube of side 1 m centred on the origin
 LENGTH = 0.5  # characteristic length for the closure margin (moments / L)
@@ -224,10 +224,10 @@ apart; slide finger 1 along its face to change the geometry.
         self.offset = self.slider("slide finger 1 along its face (m)", -0.4, 0.4, 0.05, 0.0)
         self.values = self.readout()
         self.box = self.scene.add_box(self.name("object"), (150, 150, 150), dimensions=(2 * HALF,) * 3, opacity=0.45)
-        self.points = views.Points(self.scene, self.name("contacts"), size=0.05)
-        self.pushes = views.Arrows(self.scene, self.name("normals"), views.GREY, 0.012, 0.035, 0.07)
-        self.cone_edges = views.Polyline(self.scene, self.name("cone-edges"), views.ORANGE, thickness=2.5)
-        self.cone_rims = views.Polyline(self.scene, self.name("cone-rims"), views.ORANGE, thickness=2.0)
+        self.points = PointsView(self.scene, self.name("contacts"), size=0.05)
+        self.pushes = ArrowsView(self.scene, self.name("normals"), palette.GREY, 0.012, 0.035, 0.07)
+        self.cone_edges = PolylineView(self.scene, self.name("cone-edges"), palette.ORANGE, thickness=2.5)
+        self.cone_rims = PolylineView(self.scene, self.name("cone-rims"), palette.ORANGE, thickness=2.0)
 
     def contacts(self) -> tuple[np.ndarray, np.ndarray]:
         points, normals = (np.array(x, dtype=float) for x in GRASPS[self.grasp.value])

@@ -6,12 +6,11 @@ import numpy as np
 
 import screwcore as sc
 from screwlab.lessons import params as rp
-from screwlab.lessons import views
 from screwlab.lessons.course._kinematics import yaw_pose
 from screwlab.lessons.exercise import Exercise
 from screwlab.lessons.latexfmt import WRENCH, num, vec
 from screwlab.lessons.lesson import Lesson
-from screwlab.primitives import FrameView, ScrewAxesView, ScrewAxisView, WrenchView
+from screwlab.primitives import ArrowsView, FrameView, PolylineView, ScrewAxesView, ScrewAxisView, WrenchView, palette
 
 DESIGN = sc.stewart_platform()
 NEAR_SINGULAR = 0.02  # a platform twist counts as "nearly free" when σ_min < 2 % of σ_max
@@ -241,14 +240,14 @@ six wrench axes extended through space.
         self.side = self.slider("load: side force along x (N)", -100.0, 100.0, 5.0, 0.0)
         self.lines = self.checkbox("leg lines", False, hint="the six zero-pitch wrench axes, extended")
         self.values = self.readout()
-        self.base = views.Polyline(self.scene, self.name("base"), views.GREY, thickness=4.0)
+        self.base = PolylineView(self.scene, self.name("base"), palette.GREY, thickness=4.0)
         self.base.update(np.concatenate([DESIGN.base_points, DESIGN.base_points[:1]]))
-        self.platform = views.Polyline(self.scene, self.name("platform"), views.BLACK, thickness=4.0)
+        self.platform = PolylineView(self.scene, self.name("platform"), palette.BLACK, thickness=4.0)
         self.frame = FrameView(self.scene, self.name("platform-frame"), "platform", axes_length=0.3)
         self.legs = self.scene.add_line_segments(
             self.name("legs"), np.zeros((6, 2, 3)), np.zeros((6, 2, 3), np.uint8), thickness=0.03
         )
-        self.forces = views.Arrows(self.scene, self.name("leg-forces"), views.PURPLE, 0.012, 0.035, 0.07)
+        self.forces = ArrowsView(self.scene, self.name("leg-forces"), palette.PURPLE, 0.012, 0.035, 0.07)
         self.load = WrenchView(self.scene, self.name("load"), scale=0.005, line_length=1.5)
         self.leg_axes = ScrewAxesView(
             self.scene,
@@ -289,8 +288,8 @@ six wrench axes extended through space.
         self.frame.update(T)
         self.platform.update(np.concatenate([legs.end, legs.end[:1]]))
         self.legs.points = np.stack([legs.start, legs.end], axis=1)
-        push, pull = np.array(views.BLUE), np.array(views.RED)
-        colors = np.where((f >= 0)[:, None], push, pull) if not singular else np.tile(views.BLACK, (6, 1))
+        push, pull = np.array(palette.BLUE), np.array(palette.RED)
+        colors = np.where((f >= 0)[:, None], push, pull) if not singular else np.tile(palette.BLACK, (6, 1))
         self.legs.colors = np.repeat(colors[:, None, :], 2, axis=1).astype(np.uint8)
         arrows = FORCE_SCALE * f[:, None] * legs.directions
         long = np.linalg.norm(arrows, axis=-1, keepdims=True)

@@ -8,12 +8,11 @@ import numpy as np
 
 import screwcore as sc
 from screwlab.lessons import params as rp
-from screwlab.lessons import views
 from screwlab.lessons.course._kinematics import Z, screw_pose, translation, yaw_pose, yaw_tilt_pose
 from screwlab.lessons.exercise import Exercise
 from screwlab.lessons.latexfmt import XYZ, mat, num, vec
 from screwlab.lessons.lesson import Lesson
-from screwlab.primitives import ScrewAxisView
+from screwlab.primitives import FrameView, PolylineView, ScrewAxisView, palette
 
 ANGLES = (90.0, 60.0, 120.0, -90.0, 45.0)
 FRACTIONS = (0.25, 0.5, 0.75)
@@ -178,14 +177,18 @@ motion changes, the orange one does not. Choose *side by side* to separate the t
         self.offset = self.slider("frame origin along the box (m)", -1.0, 1.0, 0.05, 0.6)
         self.values = self.readout()
         self.groups = {}
-        for key, color in (("sclerp", views.ORANGE), ("decoupled", views.BLUE)):
+        for key, color in (("sclerp", palette.ORANGE), ("decoupled", palette.BLUE)):
             g = {"root": self.scene.add_frame(self.name(key), show_axes=False)}
-            g["start"] = views.Pose(self.scene, self.name(key, "T0"), 0.2, box=BOX, box_color=views.GREY, opacity=0.3)
-            g["goal"] = views.Pose(self.scene, self.name(key, "T1"), 0.2, box=BOX, box_color=views.GREEN, opacity=0.3)
-            g["body"] = views.Pose(self.scene, self.name(key, "body"), 0.001, box=BOX, box_color=color)
-            g["frame"] = views.Pose(self.scene, self.name(key, "frame"), 0.35)
-            g["origin-path"] = views.Polyline(self.scene, self.name(key, "origin-path"), color, thickness=4.0)
-            g["corner-path"] = views.Polyline(self.scene, self.name(key, "corner-path"), color, thickness=1.5)
+            g["start"] = FrameView(
+                self.scene, self.name(key, "T0"), axes_length=0.2, box=BOX, box_color=palette.GREY, opacity=0.3
+            )
+            g["goal"] = FrameView(
+                self.scene, self.name(key, "T1"), axes_length=0.2, box=BOX, box_color=palette.GREEN, opacity=0.3
+            )
+            g["body"] = FrameView(self.scene, self.name(key, "body"), axes_length=0.001, box=BOX, box_color=color)
+            g["frame"] = FrameView(self.scene, self.name(key, "frame"), axes_length=0.35)
+            g["origin-path"] = PolylineView(self.scene, self.name(key, "origin-path"), color, thickness=4.0)
+            g["corner-path"] = PolylineView(self.scene, self.name(key, "corner-path"), color, thickness=1.5)
             self.groups[key] = g
         self.axis = ScrewAxisView(self.scene, self.name("sclerp", "axis"), name="ScLERP screw", length=5.0)
 

@@ -1,22 +1,18 @@
-"""Small drawing pieces for lesson scenes: each owns its viser handles, built once, updated by assignment.
+"""Batched marks: N arrows, polyline segments or points in one scene node each, updated by assignment.
 
-They draw what the lesson computed with screwcore (no screw math here). To be replaced by the
-app's primitives (app/primitives) once those exist.
-"""
+When N changes, the node is added again under the same name (every per-item array changes at once)."""
 
 from __future__ import annotations
 
 import numpy as np
-import viser.transforms as vtf
 
-RED, GREEN, BLUE = (220, 50, 47), (40, 160, 60), (38, 110, 210)
-ORANGE, PURPLE, GREY, BLACK = (240, 140, 0), (150, 60, 180), (150, 150, 150), (30, 30, 30)
+from . import palette
 
 
-class Arrows:
+class ArrowsView:
     """A batch of arrows from `starts` along `vectors` (N may change between updates)."""
 
-    def __init__(self, scene, name: str, color=BLUE, shaft_radius=0.02, head_radius=0.05, head_length=0.1):
+    def __init__(self, scene, name: str, color=palette.BLUE, shaft_radius=0.02, head_radius=0.05, head_length=0.1):
         self.scene, self.name, self.color = scene, name, color
         self.style = dict(shaft_radius=shaft_radius, head_radius=head_radius, head_length=head_length)
         self.handle = scene.add_arrows(name, np.zeros((1, 2, 3), np.float32), color, **self.style)
@@ -38,10 +34,10 @@ class Arrows:
             self.handle.visible = visible
 
 
-class Polyline:
+class PolylineView:
     """Connected segments through points (M, 3), or several polylines (K, M, 3)."""
 
-    def __init__(self, scene, name: str, color=GREY, thickness: float = 3.0):
+    def __init__(self, scene, name: str, color=palette.GREY, thickness: float = 3.0):
         self.scene, self.name, self.color, self.thickness = scene, name, color, thickness
         self.handle = scene.add_line_segments(
             name, np.zeros((1, 2, 3), np.float32), color, thickness=thickness, thickness_units="screen"
@@ -62,44 +58,23 @@ class Polyline:
             self.handle.visible = visible
 
 
-class Pose:
-    """A coordinate frame (with an optional box as the body) at a 4×4 pose."""
+class PointsView:
+    """Round point markers of one colour and size."""
 
-    def __init__(self, scene, name: str, axes_length=0.4, box=None, box_color=ORANGE, opacity=None):
-        self.frame = scene.add_frame(name, axes_length=axes_length, axes_radius=0.02 * axes_length / 0.5)
-        self.box = None
-        if box is not None:
-            self.box = scene.add_box(name + "/box", box_color, dimensions=box, opacity=opacity)
-
-    def update(self, T, visible: bool = True) -> None:
-        T = np.asarray(T, float)
-        self.frame.wxyz = vtf.SO3.from_matrix(T[:3, :3]).wxyz
-        self.frame.position = tuple(T[:3, 3])
-        self.frame.visible = visible
-
-
-class Points:
-    """Small spheres-like point cloud markers."""
-
-    def __init__(self, scene, name: str, color=BLACK, size: float = 0.06):
+    def __init__(self, scene, name: str, color=palette.BLACK, size: float = 0.06):
         self.scene, self.name, self.color, self.size = scene, name, color, size
-        self.handle = scene.add_point_cloud(
-            name, np.zeros((1, 3), np.float32), color, point_size=size, point_shape="circle", precision="float32"
-        )
+        self.handle = self._add(np.zeros((1, 3), np.float32), True)
         self.n = 1
+
+    def _add(self, p, visible: bool):
+        return self.scene.add_point_cloud(
+            self.name, p, self.color, point_size=self.size, point_shape="circle", precision="float32", visible=visible
+        )
 
     def update(self, points, visible: bool = True) -> None:
         p = np.atleast_2d(np.asarray(points, dtype=np.float32))
         if len(p) != self.n:
-            self.handle = self.scene.add_point_cloud(
-                self.name,
-                p,
-                self.color,
-                point_size=self.size,
-                point_shape="circle",
-                precision="float32",
-                visible=visible,
-            )
+            self.handle = self._add(p, visible)
             self.n = len(p)
         else:
             self.handle.points = p

@@ -1,0 +1,210 @@
+"""viser's internals, fenced: the one module of screwlab that touches viser's private modules and attributes.
+
+- `Assigner`: assigns scene-node properties, through a fast path that sends the changed props of a node in one
+  message without viser's per-assignment type matching (about half an assignment's cost), or through viser's
+  public setters. The fast path is on when viser's version is one it was written against (TESTED_VERSIONS)
+  and the private names it uses exist; SCREWLAB_VISER_FAST=0 switches it off (the scene tests run once so).
+- `atomic(scene)`: the scene's batch of updates that the browser applies together.
+- `is_removed(handle)`, `gui_uuid(handle)`, `scene_nodes(scene)`, `node_state(handle)`: what the page
+  life cycle and the tests read of a handle.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import logging
+import os
+
+import numpy as np
+import viser
+
+log = logging.getLogger("screwlab")
+
+TESTED_VERSIONS = ("1.1.1",)
+
+
+def _private_api():
+    """viser's private pieces the fast path uses, or None when any is missing."""
+    try:
+        from viser import _messages
+        from viser._assignable_props_api import AssignablePropsBase, colors_to_uint8
+        from viser._scene_handles import SceneNodeHandle
+    except ImportError:
+        return None
+    needed = (
+        hasattr(_messages, "SetPositionMessage"),
+        hasattr(_messages, "SetOrientationMessage"),
+        hasattr(_messages, "SceneNodeUpdateMessage"),
+        hasattr(AssignablePropsBase, "_on_prop_assigned"),
+    )
+    return (_messages, AssignablePropsBase, colors_to_uint8, SceneNodeHandle) if all(needed) else None
+
+
+def _fast_enabled() -> bool:
+    if os.environ.get("SCREWLAB_VISER_FAST", "1").strip() in ("0", "false", "no", "off"):
+        return False
+    if viser.__version__ not in TESTED_VERSIONS:
+        log.info(
+            "viser %s is not one of %s: scene updates use viser's public setters",
+            viser.__version__,
+            ", ".join(TESTED_VERSIONS),
+        )
+        return False
+    return _private_api() is not None
+
+
+FAST = _fast_enabled()
+if FAST:
+    _viser_messages, AssignablePropsBase, colors_to_uint8, SceneNodeHandle = _private_api()
+
+
+def atomic(scene):
+    """The scene's `atomic()` context (its websocket's): the browser applies the updates inside together."""
+    interface = getattr(scene, "_websock_interface", None)
+    return interface.atomic() if hasattr(interface, "atomic") else contextlib.nullcontext()
+
+
+def is_removed(handle) -> bool:
+    """Whether a scene or GUI handle's node has been removed (False when viser does not say)."""
+    return bool(getattr(getattr(handle, "_impl", None), "removed", False))
+
+
+def gui_uuid(handle) -> str:
+    """The id a browser names a GUI control by in its GuiUpdateMessage."""
+    return handle._impl.uuid
+
+
+def scene_nodes(scene) -> dict:
+    """name -> handle of every scene node of `scene` (a copy)."""
+    return dict(scene._handle_from_node_name)
+
+
+def node_state(handle):
+    """A scene node's stored state (props, wxyz, position, visible) as viser keeps it for the browser."""
+    return handle._impl
+
+
+# viser's own messages for a scene node's pose (what its position / wxyz setters queue)
+_POSE_MESSAGES = (
+    {"position": (_viser_messages.SetPositionMessage, 3), "wxyz": (_viser_messages.SetOrientationMessage, 4)}
+    if FAST
+    else {"position": (None, 3), "wxyz": (None, 4)}
+)
+_PLAIN_TYPES = (str, bool, float, int)
+
+
+def _live_node(handle):
+    """The state of a live viser scene node handle whose queueing this module knows, else None (always None
+    when the fast path is off)."""
+    if not FAST:
+        return None
+    impl = getattr(handle, "_impl", None)
+    queue = getattr(getattr(impl, "api", None), "_queue_scene_message", None)
+    if queue is None or getattr(impl, "removed", True) or not isinstance(handle, SceneNodeHandle):
+        return None
+    return impl
+
+
+def _set_pose(handle, name: str, value) -> bool:
+    """handle.position / handle.wxyz = value as viser's setter does it (store the value, queue the same
+    message through the node's scene, skip it when np.allclose(value, old value)), with that test written
+    out for 3 or 4 floats (np.allclose took about a third of the setter's time). False, and nothing done,
+    when the handle is not a live scene node of the shape this relies on (then the setter is used)."""
+    impl = _live_node(handle)
+    current = getattr(impl, name, None)
+    if impl is None or not isinstance(current, np.ndarray):
+        return False
+    make, size = _POSE_MESSAGES[name]
+    v = tuple(map(float, np.ravel(value)))
+    if len(v) != size or current.shape != (size,):
+        return False
+    if all(abs(a - b) <= 1e-8 + 1e-5 * abs(b) for a, b in zip(v, current.tolist())):
+        return True  # what the setter's np.allclose(value, current) skips
+    current[:] = v
+    impl.api._queue_scene_message(make(impl.name, v))
+    return True
+
+
+def _same_plain_type(value, current) -> bool:
+    """value and current are both str, bool, float or int (the same one), or tuples of as many floats."""
+    if type(value) is not type(current):
+        return False
+    if type(value) is tuple:
+        return len(value) == len(current) and all(type(x) is float for x in (*value, *current))
+    return type(value) in _PLAIN_TYPES
+
+
+def _set_props(handle, values: dict) -> bool:
+    """handle.<name> = value for each plain props field of a scene node in `values` (points, colors,
+    scales, text, ...), as viser's generic props assignment does it: an array is cast to the stored
+    array's dtype (colours to uint8 by viser's own rule) and stored, a str / bool / number of the stored
+    type is stored; then ONE SceneNodeUpdateMessage carries private copies of the changed values (viser
+    sends one message per assignment, and skips nothing cheaper: its per-call matching of type hints was
+    most of an assignment's cost). False, and nothing done, where that rule may not be what the handle
+    does (a property setter, an assignment hook, a type change, a removed node): then setattr is used."""
+    impl = _live_node(handle)
+    cls = type(handle)
+    if impl is None or cls._on_prop_assigned is not AssignablePropsBase._on_prop_assigned:
+        return False
+    props = impl.props
+    for name, value in values.items():
+        if isinstance(getattr(cls, name, None), property) or name not in handle._prop_hints:
+            return False
+        current = getattr(props, name)
+        if not (isinstance(current, np.ndarray) or _same_plain_type(value, current)):
+            return False
+    updates = {}
+    for name, value in values.items():
+        current = getattr(props, name)
+        if isinstance(current, np.ndarray):
+            v = np.asarray(value)
+            if current.dtype == np.uint8 and "color" in name:
+                v = colors_to_uint8(v)
+            v = v.astype(current.dtype)  # a copy: neither the caller's array nor the stored one
+            if v.shape == current.shape:
+                current[:] = v
+            else:
+                setattr(props, name, v.copy())
+        elif value == current:
+            continue
+        else:
+            v = value
+            setattr(props, name, v)
+        updates[name] = v
+    if updates:
+        impl.api._queue_scene_message(_viser_messages.SceneNodeUpdateMessage(impl.name, updates))
+    return True
+
+
+def _token(value):
+    return value if isinstance(value, str | bool) else np.asarray(value, dtype=np.float64).tobytes()
+
+
+class Assigner:
+    """put(handle, name, value): assign a handle property unless it equals the last value put there
+    (a bytes comparison, cheaper than viser's own check; viser sends nothing for unchanged values either).
+    A scene node's position and wxyz go through _set_pose, its other plain props through _set_props;
+    put.props(handle, name=value, ...) sends the changed ones of several props in one message."""
+
+    def __init__(self):
+        self._last: dict[tuple[int, str], object] = {}
+
+    def __call__(self, handle, name: str, value) -> None:
+        self.props(handle, **{name: value})
+
+    def props(self, handle, **values) -> None:
+        changed, tokens = {}, {}
+        for name, value in values.items():
+            key, token = (id(handle), name), _token(value)
+            if self._last.get(key) != token:
+                changed[name], tokens[key] = value, token
+        if not changed:
+            return
+        poses = {k: changed.pop(k) for k in _POSE_MESSAGES if k in changed}
+        for name, value in poses.items():
+            if not _set_pose(handle, name, value):
+                setattr(handle, name, value)
+        if changed and not _set_props(handle, changed):
+            for name, value in changed.items():
+                setattr(handle, name, value)
+        self._last.update(tokens)
