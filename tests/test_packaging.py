@@ -8,6 +8,7 @@ import ast
 import os
 import subprocess
 import sys
+import sysconfig
 import tomllib
 import zipfile
 from pathlib import Path
@@ -62,9 +63,11 @@ def test_shipped_robots_come_from_the_installed_package():
     assets = sc.robots.loading.assets()
     assert {"ur5", "planar_3r", "panda", "scara_cobra600"} <= set(sc.shipped_robots())
     assert all(p.is_relative_to(assets) for p in sc.shipped_robots().values())
-    if os.environ.get("SCREWLAB_TEST_INSTALLED"):  # CI's run against the wheel: nothing from the checkout
+    if os.environ.get("SCREWLAB_TEST_INSTALLED"):  # CI's run against the wheel: both come from site-packages
+        site = Path(sysconfig.get_paths()["purelib"]).resolve()
         for module in (sc, screwlab):
-            assert not Path(module.__file__).resolve().is_relative_to(CHECKOUT), module.__file__
+            assert Path(module.__file__).resolve().is_relative_to(site), module.__file__
+        assert assets.resolve().is_relative_to(site)
 
 
 def test_app_never_imports_the_lessons_by_name():
