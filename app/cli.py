@@ -8,9 +8,12 @@ and serve are the helpers they share.
 from __future__ import annotations
 
 import argparse
+import contextlib
+import io
 import sys
 import time
 
+from . import workers
 from .extensions import SUBCOMMANDS as EXTENSION_SUBCOMMANDS
 from .extensions import load_extensions
 from .server import DEFAULT_HOST, DEFAULT_PORT
@@ -31,6 +34,13 @@ def add_network_options(parser: argparse.ArgumentParser, defaults: bool) -> None
     parser.add_argument(
         "--port", type=int, default=d(DEFAULT_PORT), help=f"port (default {DEFAULT_PORT}; 0 picks a free one)"
     )
+    parser.add_argument(
+        "--workers",
+        type=int,
+        default=d(None),
+        metavar="N",
+        help="processes that serve the tabs, behind one URL (default: this machine's cores; 1: this process)",
+    )
 
 
 def start(args: argparse.Namespace, start: str = "home", params: dict | None = None, out=None):
@@ -46,10 +56,33 @@ def start(args: argparse.Namespace, start: str = "home", params: dict | None = N
 
 
 def serve(args: argparse.Namespace, start_page: str = "home", params: dict | None = None) -> int:
-    """Start the App, print its URL, and serve until Ctrl-C."""
+    """Serve until Ctrl-C: from this process (--workers 1), or from worker processes behind one URL (each
+    runs this command line again, see screwlab.workers); print the URL."""
+    from .server import App
+
+    port = workers.worker_port()
+    if port is not None:  # this process is a worker of a supervisor
+        try:
+            with contextlib.redirect_stdout(io.StringIO()):  # viser's banner: the supervisor prints the URL
+                app = App(host=args.host, port=port, start=start_page, start_params=params, share_port=True)
+        except OSError as exc:
+            print(f"screwlab: worker cannot serve on {args.host}:{port}: {exc}", file=sys.stderr)
+            return 1
+        return workers.serve_as_worker(app, port)
+    count = args.workers if getattr(args, "workers", None) else workers.default_workers()
+    if count < 1:
+        print(f"screwlab: --workers must be at least 1, got {count}", file=sys.stderr)
+        return 2
     try:
-        app = start(args, start_page, params)
-    except OSError as exc:
+        if count == 1:
+            server = start(args, start_page, params)
+        else:
+            server = workers.Supervisor(args.argv, args.host, args.port, count).start()
+            url = f"http://{args.host}:{server.port}"
+            if args.port not in (0, server.port):
+                print(f"screwlab: port {args.port} is busy; using port {server.port} instead", flush=True)
+            print(f"screwlab: serving {start_page} on {url}  ({count} worker processes; Ctrl-C to stop)", flush=True)
+    except (OSError, RuntimeError) as exc:
         print(f"screwlab: cannot serve on {args.host}:{args.port}: {exc}", file=sys.stderr)
         return 1
     try:
@@ -58,7 +91,7 @@ def serve(args: argparse.Namespace, start_page: str = "home", params: dict | Non
     except KeyboardInterrupt:
         print("screwlab: stopped", flush=True)
     finally:
-        app.stop()
+        server.stop()
     return 0
 
 
@@ -123,7 +156,9 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
+    argv = sys.argv[1:] if argv is None else list(argv)
     args = build_parser().parse_args(argv)
+    args.argv = argv  # workers run the same command line
     return int(args.run(args) or 0)
 
 

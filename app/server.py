@@ -2,12 +2,14 @@
 
 from __future__ import annotations
 
+import contextlib
 import logging
 import threading
 from typing import Any
 
 import viser
 
+from . import viser_adapter
 from .page import PAGES, Page, guarded, notify_error, register_page
 
 log = logging.getLogger("screwlab")
@@ -34,6 +36,7 @@ class App:
         start: str = "home",
         start_params: dict[str, Any] | None = None,
         verbose: bool = False,
+        share_port: bool = False,
     ):
         _load_pages()
         if start not in PAGES:
@@ -41,7 +44,8 @@ class App:
         self.start = start
         self.start_params = dict(start_params or {})
         self.requested_port = port
-        self.server = viser.ViserServer(host=host, port=port, verbose=verbose)
+        with viser_adapter.sharing_port() if share_port else contextlib.nullcontext():  # one of several workers
+            self.server = viser.ViserServer(host=host, port=port, verbose=verbose)
         self.pages: dict[int, Page] = {}
         self._nav: dict[int, Any] = {}
         self._opening: dict[int, threading.Lock] = {}

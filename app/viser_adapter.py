@@ -7,13 +7,17 @@
 - `atomic(scene)`: the scene's batch of updates that the browser applies together.
 - `is_removed(handle)`, `gui_uuid(handle)`, `scene_nodes(scene)`, `node_state(handle)`: what the page
   life cycle and the tests read of a handle.
+- `sharing_port()`: servers started inside it bind with SO_REUSEPORT, so that several worker processes listen
+  on one host:port (screwlab.workers).
 """
 
 from __future__ import annotations
 
 import contextlib
+import functools
 import logging
 import os
+import threading
 
 import numpy as np
 import viser
@@ -62,6 +66,25 @@ def atomic(scene):
     """The scene's `atomic()` context (its websocket's): the browser applies the updates inside together."""
     interface = getattr(scene, "_websock_interface", None)
     return interface.atomic() if hasattr(interface, "atomic") else contextlib.nullcontext()
+
+
+_SERVE_LOCK = threading.Lock()
+
+
+@contextlib.contextmanager
+def sharing_port():
+    """While inside, a ViserServer created in this thread binds its socket with SO_REUSEPORT. viser 1.1.1 has
+    no option for it: its server thread calls websockets.asyncio.server.serve(...) (which passes extra keyword
+    arguments on to loop.create_server), and ViserServer() returns only once that thread has bound."""
+    import websockets.asyncio.server as ws_server
+
+    with _SERVE_LOCK:
+        serve = ws_server.serve
+        ws_server.serve = functools.partial(serve, reuse_port=True)
+        try:
+            yield
+        finally:
+            ws_server.serve = serve
 
 
 def is_removed(handle) -> bool:
