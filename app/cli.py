@@ -10,6 +10,7 @@ from __future__ import annotations
 import argparse
 import contextlib
 import io
+import signal
 import sys
 import time
 
@@ -85,6 +86,7 @@ def serve(args: argparse.Namespace, start_page: str = "home", params: dict | Non
     except (OSError, RuntimeError) as exc:
         print(f"screwlab: cannot serve on {args.host}:{args.port}: {exc}", file=sys.stderr)
         return 1
+    signal.signal(signal.SIGTERM, _interrupt)  # `kill` stops it as Ctrl-C does (the workers too)
     try:
         while True:
             time.sleep(3600)
@@ -93,6 +95,10 @@ def serve(args: argparse.Namespace, start_page: str = "home", params: dict | Non
     finally:
         server.stop()
     return 0
+
+
+def _interrupt(*_) -> None:
+    raise KeyboardInterrupt
 
 
 def _home(args) -> int:

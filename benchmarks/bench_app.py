@@ -255,7 +255,7 @@ async def sweep_joint(c: Client, joint: dict, updates: int, pid: int | None) -> 
 
 
 def measure(updates: int = UPDATES) -> dict:
-    with serving("robot", "ur5", timeout=START_TIMEOUT_S) as (url, proc):
+    with serving("robot", "ur5", "--workers", "1", timeout=START_TIMEOUT_S) as (url, proc):  # one process: its CPU
         port = urllib.parse.urlparse(url).port
         return asyncio.run(asyncio.wait_for(drive(port, updates, proc.pid), timeout=600))
 
