@@ -56,9 +56,10 @@ def start(args: argparse.Namespace, start: str = "home", params: dict | None = N
     return app
 
 
-def serve(args: argparse.Namespace, start_page: str = "home", params: dict | None = None) -> int:
+def serve(args: argparse.Namespace, start_page: str = "home", params: dict | None = None, setup=None) -> int:
     """Serve until Ctrl-C: from this process (--workers 1), or from worker processes behind one URL (each
-    runs this command line again, see screwlab.workers); print the URL."""
+    runs this command line again, see screwlab.workers); print the URL. setup(app), if given, runs on each
+    serving App once it is up (e.g. to attach a classroom role)."""
     from .server import App
 
     port = workers.worker_port()
@@ -69,6 +70,8 @@ def serve(args: argparse.Namespace, start_page: str = "home", params: dict | Non
         except OSError as exc:
             print(f"screwlab: worker cannot serve on {args.host}:{port}: {exc}", file=sys.stderr)
             return 1
+        if setup is not None:
+            setup(app)
         return workers.serve_as_worker(app, port)
     count = args.workers if getattr(args, "workers", None) else workers.default_workers()
     if count < 1:
@@ -77,6 +80,8 @@ def serve(args: argparse.Namespace, start_page: str = "home", params: dict | Non
     try:
         if count == 1:
             server = start(args, start_page, params)
+            if setup is not None:
+                setup(server)
         else:
             server = workers.Supervisor(args.argv, args.host, args.port, count).start()
             url = f"http://{args.host}:{server.port}"
@@ -145,7 +150,13 @@ def _run_robot(args) -> int:
     return serve(args, "robot", {"robot": robot})
 
 
-SUBCOMMANDS = [_playground, _wrench, _robot]
+def _classroom(sub) -> None:
+    from .classroom.cli import add_subcommands
+
+    add_subcommands(sub)
+
+
+SUBCOMMANDS = [_playground, _wrench, _robot, _classroom]
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -1,8 +1,9 @@
-"""The app's public registry for extensions: pages and `screwlab` subcommands.
+"""The app's public registry for extensions: pages, `screwlab` subcommands and questions for a class.
 
 An extension is a module named by an entry point of the group "screwlab.extensions" (pyproject.toml);
-importing it registers its pages (`register_page`, in screwlab.page) and its subcommands
-(`register_subcommand`). The lessons are one: screwlab itself never imports them by name.
+importing it registers its pages (`register_page`, in screwlab.page), its subcommands
+(`register_subcommand`) and the questions its pages can put to a class (`register_questions`). The lessons
+are one: screwlab itself never imports them by name.
 """
 
 from __future__ import annotations
@@ -10,6 +11,7 @@ from __future__ import annotations
 import logging
 import threading
 from collections.abc import Callable
+from dataclasses import dataclass
 from importlib import import_module
 from importlib.metadata import entry_points
 
@@ -17,6 +19,7 @@ log = logging.getLogger("screwlab")
 
 GROUP = "screwlab.extensions"
 SUBCOMMANDS: list[Callable] = []  # each adds its parser(s) to the `screwlab` subparsers
+QUESTION_SOURCES: list[Callable] = []  # each maps (page key, page params) to the questions of that page
 _loaded: list[str] = []
 _lock = threading.Lock()
 
@@ -26,6 +29,43 @@ def register_subcommand(add: Callable) -> Callable:
     if add not in SUBCOMMANDS:
         SUBCOMMANDS.append(add)
     return add
+
+
+@dataclass(frozen=True)
+class Verdict:
+    """One checked answer: `message` is trusted markdown; `kind` names a common mistake ("" when none)."""
+
+    correct: bool
+    message: str
+    kind: str = ""
+
+
+@dataclass(frozen=True)
+class Question:
+    """A question a page can put to a class. `pose(seed)` draws its numbers from the seed (the same seed gives
+    the same numbers in every process) and returns (prompt markdown, what to type); `check(text, seed)` a
+    Verdict; `solution(seed)` markdown. Markdown here is trusted: the source renders its own math."""
+
+    key: str
+    title: str
+    pose: Callable[[int], tuple[str, str]]
+    check: Callable[[str, int], Verdict]
+    solution: Callable[[int], str]
+
+
+def register_questions(source: Callable) -> Callable:
+    """Decorator: source(page_key, params) -> list[Question] (empty when that page has none)."""
+    if source not in QUESTION_SOURCES:
+        QUESTION_SOURCES.append(source)
+    return source
+
+
+def questions_for(page_key: str, params: dict) -> list[Question]:
+    """Every registered source's questions for one page."""
+    out: list[Question] = []
+    for source in QUESTION_SOURCES:
+        out += list(source(page_key, params) or ())
+    return out
 
 
 def load_extensions() -> list[str]:

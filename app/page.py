@@ -78,6 +78,7 @@ class Page:
     menu: bool = False
     order: int = 100
     description: str = ""
+    shared: bool = True  # False: a page of the teacher's console, never opened in a student's tab
 
     def __init__(self, client: viser.ClientHandle, app: App | None = None, **params: Any):
         self.client = client
@@ -95,6 +96,11 @@ class Page:
     def camera(self) -> tuple[tuple[float, float, float], tuple[float, float, float]] | None:
         """(position, look_at) for the tab's camera when the page opens; None leaves the camera alone."""
         return None
+
+    def follow_params(self) -> dict:
+        """The parameters that open this page again in another tab (a student's, following the teacher): the
+        JSON-plain ones it was opened with. A page opened with other objects (a Robot) says how to name them."""
+        return {k: v for k, v in self.params.items() if isinstance(v, str | int | float | bool)}
 
     def name(self, *parts: str) -> str:
         """A scene-node name below this page's root."""

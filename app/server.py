@@ -50,6 +50,9 @@ class App:
         self._nav: dict[int, Any] = {}
         self._opening: dict[int, threading.Lock] = {}
         self._lock = threading.Lock()
+        self.decorators: list = []  # fn(client, page), called after a page opens in a tab (in its atomic batch)
+        self.gate = None  # fn(client, key) -> bool: may this tab open that page (None: every tab, every page)
+        self.classroom = None  # the classroom role of this server (screwlab.classroom), if it serves a class
         self.server.on_client_connect(self._on_connect)
         self.server.on_client_disconnect(self._on_disconnect)
 
@@ -73,7 +76,7 @@ class App:
         except Exception as exc:
             log.exception("opening %r failed", self.start)
             notify_error(client, f"Could not open {self.start}", exc)
-            if self.start != "home":
+            if self.start != "home" and (self.gate is None or self.gate(client, "home")):
                 self.open(client, "home")
 
     def _on_disconnect(self, client: viser.ClientHandle) -> None:
@@ -91,6 +94,8 @@ class App:
         """Close the tab's current page and open PAGES[key](client, self, **params)."""
         if key not in PAGES:
             raise ValueError(f"key: no page {key!r}")
+        if self.gate is not None and not self.gate(client, key):
+            raise PermissionError(f"page {key!r} is not open to this tab")
         cid = client.client_id
         with self._lock:
             opening = self._opening.setdefault(cid, threading.Lock())
@@ -101,7 +106,7 @@ class App:
             if nav is not None:
                 nav.remove()
             with client.atomic():
-                if key != "home":
+                if key != "home" and (self.gate is None or self.gate(client, "home")):
                     nav = client.gui.add_button("Home", icon=viser.Icon.HOME)
                     nav.on_click(guarded(client, lambda _: self.open(client, "home"), title="Could not go home"))
                 else:
@@ -112,6 +117,8 @@ class App:
                     if nav is not None:
                         nav.remove()
                     raise
+                for decorate in self.decorators:  # e.g. a classroom's panel on every page of a tab
+                    decorate(client, page)
             self._aim(client, page)
             with self._lock:
                 self.pages[cid] = page

@@ -7,6 +7,7 @@
 - `atomic(scene)`: the scene's batch of updates that the browser applies together.
 - `is_removed(handle)`, `gui_uuid(handle)`, `scene_nodes(scene)`, `node_state(handle)`: what the page
   life cycle and the tests read of a handle.
+- `gui_inputs(container)`: every value control below a GUI folder, by the path of labels above it.
 - `sharing_port()`: servers started inside it bind with SO_REUSEPORT, so that several worker processes listen
   on one host:port (screwlab.workers).
 """
@@ -85,6 +86,47 @@ def sharing_port():
             yield
         finally:
             ws_server.serve = serve
+
+
+_FOLLOWED_INPUTS = (
+    viser.GuiSliderHandle,
+    viser.GuiNumberHandle,
+    viser.GuiCheckboxHandle,
+    viser.GuiDropdownHandle,
+    viser.GuiMultiSliderHandle,
+    viser.GuiVector2Handle,
+    viser.GuiVector3Handle,
+    viser.GuiRgbHandle,
+    viser.GuiRgbaHandle,
+)
+
+
+def gui_inputs(container) -> list[tuple[str, object]]:
+    """(path, handle) of every slider, number, checkbox, dropdown, vector and colour input below a GUI folder,
+    in the order they were added; path = the labels of the folders and tabs between them and the input's own
+    label, joined by '/', with '#k' added to the k-th repeat of a path. Text fields and buttons are left out
+    (what a person types or clicks is theirs)."""
+    out: list[tuple[str, object]] = []
+    seen: dict[str, int] = {}
+
+    def walk(node, prefix: str) -> None:
+        children = getattr(node, "_children", None)
+        if children is None:
+            return
+        for child in list(children.values()):
+            if isinstance(child, viser.GuiTabGroupHandle):
+                for tab in list(child._tab_handles):
+                    walk(tab, f"{prefix}{tab._label}/")
+            elif isinstance(child, viser.GuiFolderHandle):
+                walk(child, f"{prefix}{child.label}/")
+            elif isinstance(child, _FOLLOWED_INPUTS):
+                path = f"{prefix}{child.label}"
+                k = seen.get(path, 0)
+                seen[path] = k + 1
+                out.append((path if k == 0 else f"{path}#{k}", child))
+
+    walk(container, "")
+    return out
 
 
 def is_removed(handle) -> bool:

@@ -82,8 +82,9 @@ class Supervisor:
     """Starts `count` workers running `argv` (the screwlab command line, without the program name) on
     host:port, restarts any that exits, and stops them all on stop()."""
 
-    def __init__(self, argv: list[str], host: str, port: int, count: int, log=None):
+    def __init__(self, argv: list[str], host: str, port: int, count: int, log=None, env: dict | None = None):
         self.argv, self.host, self.count = list(argv), host, int(count)
+        self.env = dict(env or {})  # more for the workers' environment (e.g. how to reach a classroom hub)
         self.log = log or sys.stderr
         self._socket = reserve_port(host, port)
         self.port = self._socket.getsockname()[1]
@@ -94,7 +95,7 @@ class Supervisor:
 
     # -- workers -------------------------------------------------------------------------------------------
     def _spawn(self, w: _Worker) -> None:
-        env = dict(os.environ, **{WORKER_ENV: str(self.port), "SCREWLAB_WORKER_INDEX": str(w.index)})
+        env = dict(os.environ, **self.env, **{WORKER_ENV: str(self.port), "SCREWLAB_WORKER_INDEX": str(w.index)})
         w.ready.clear()
         w.starts += 1
         w.process = subprocess.Popen(

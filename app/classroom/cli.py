@@ -1,0 +1,151 @@
+"""`screwlab classroom`: serve a class. Students on every interface of this machine (the one command that
+does so by default, and it says so); the teacher's console on 127.0.0.1 only, unless --teacher-host exposes it
+(then it asks for a PIN printed here)."""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import io
+import secrets
+import signal
+import socket
+import sys
+import time
+
+from .. import workers
+
+STUDENTS_HOST = "0.0.0.0"
+STUDENTS_PORT = 8080
+TEACHER_HOST = "127.0.0.1"
+TEACHER_PORT = 8090
+
+
+def local_addresses() -> list[str]:
+    """This machine's IPv4 addresses other than loopback, on interfaces that are up (Linux: from the kernel's
+    table; elsewhere: the address a UDP socket would use for the outside)."""
+    found: list[str] = []
+    try:
+        import fcntl
+        import struct
+
+        for _, name in socket.if_nameindex():
+            with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
+                try:
+                    req = struct.pack("256s", name[:15].encode())
+                    addr = socket.inet_ntoa(fcntl.ioctl(s.fileno(), 0x8915, req)[20:24])  # SIOCGIFADDR
+                except OSError:
+                    continue
+            if not addr.startswith("127."):
+                found.append(addr)
+    except ImportError:
+        pass
+    if not found:
+        with contextlib.suppress(OSError), socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
+            s.connect(("192.0.2.1", 9))  # TEST-NET-1: nothing is sent
+            found.append(s.getsockname()[0])
+    return sorted(set(found))
+
+
+def student_urls(host: str, port: int) -> list[str]:
+    hosts = local_addresses() if host in ("0.0.0.0", "") else [host]
+    return [f"http://{h}:{port}" for h in hosts] or [f"http://{host}:{port}"]
+
+
+def terminal_qr(text: str) -> str:
+    import segno
+
+    out = io.StringIO()
+    segno.make(text, error="m").terminal(out=out, compact=True)
+    return out.getvalue()
+
+
+def _interrupt(*_) -> None:
+    raise KeyboardInterrupt
+
+
+def run_classroom(args: argparse.Namespace) -> int:
+    from ..server import App
+    from .console import TeacherRole
+    from .hub import Hub
+    from .session import Session
+
+    if workers.worker_port() is not None:  # this process is one of the class's students' workers
+        return run_student_worker(args)
+    count = args.workers or workers.default_workers()
+    session = Session()
+    hub = Hub()
+    pin = f"{secrets.randbelow(10**8):08d}" if args.teacher_host not in ("127.0.0.1", "localhost", "::1") else None
+    try:
+        students = workers.Supervisor(
+            ["classroom", "--host", args.host], args.host, args.port, count, env=hub.env
+        ).start()
+    except (OSError, RuntimeError) as exc:
+        print(f"screwlab classroom: cannot serve the students on {args.host}:{args.port}: {exc}", file=sys.stderr)
+        hub.close()
+        return 1
+    urls = student_urls(args.host, students.port)
+    try:
+        with contextlib.redirect_stdout(io.StringIO()):
+            teacher = App(host=args.teacher_host, port=args.teacher_port, start="class")
+        role = TeacherRole(teacher, hub, session, urls, pin)
+        teacher.gate = lambda client, key: key == "teacher-pin" or role.allowed(client)
+    except OSError as exc:
+        print(f"screwlab classroom: cannot serve the console on {args.teacher_host}: {exc}", file=sys.stderr)
+        students.stop()
+        hub.close()
+        return 1
+    everyone = args.host in ("0.0.0.0", "", "::")
+    print(f"screwlab classroom: session {session.id}, join code {session.code}", flush=True)
+    print(
+        f"  students: {'  '.join(urls)}  ({count} worker processes)"
+        + (
+            "\n  served on every network interface of this machine: anyone on these networks can open it"
+            if everyone
+            else ""
+        ),
+        flush=True,
+    )
+    print(terminal_qr(urls[0]), flush=True)
+    where = "this machine only" if pin is None else f"reachable beyond this machine: it asks for the PIN {pin}"
+    print(f"  teacher's console: {teacher.url}  ({where})  Ctrl-C ends the class", flush=True)
+    signal.signal(signal.SIGTERM, _interrupt)
+    try:
+        while True:
+            time.sleep(3600)
+    except KeyboardInterrupt:
+        print("screwlab classroom: class ended", flush=True)
+    finally:
+        role.close()
+        students.stop()
+        with contextlib.redirect_stdout(io.StringIO()):
+            teacher.stop()
+        hub.close()
+    return 0
+
+
+def run_student_worker(args: argparse.Namespace) -> int:
+    """The body of a students' worker: `screwlab classroom` run again by the class's supervisor."""
+    from ..cli import serve
+    from .student import StudentRole
+
+    return serve(args, "join", setup=StudentRole)
+
+
+def add_subcommands(sub) -> None:
+    p = sub.add_parser(
+        "classroom",
+        help="serve a class: students follow the teacher on their own devices; the teacher leads from a console",
+    )
+    p.add_argument(
+        "--host", default=STUDENTS_HOST, help=f"students' address (default {STUDENTS_HOST}: every interface)"
+    )
+    p.add_argument("--port", type=int, default=STUDENTS_PORT, help=f"students' port (default {STUDENTS_PORT})")
+    p.add_argument(
+        "--teacher-host", default=TEACHER_HOST, help=f"the console's address (default {TEACHER_HOST}: this machine)"
+    )
+    p.add_argument(
+        "--teacher-port", type=int, default=TEACHER_PORT, help=f"the console's port (default {TEACHER_PORT})"
+    )
+    p.add_argument("--workers", type=int, default=None, metavar="N", help="students' worker processes (default: cores)")
+    p.set_defaults(run=run_classroom)
