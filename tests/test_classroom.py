@@ -187,3 +187,33 @@ def test_names_are_cleaned_and_shown_as_text():
     assert clean_name("  <b>Ann</b>\x00\n  Lee ") == "<b>Ann</b> Lee"
     assert len(clean_name("x" * 500)) == 40
     assert "&lt;script&gt;" in bars([("<script>", 2)], 2)
+
+
+def test_the_teachers_camera_is_shared_when_asked(room):
+    teacher, role, tc, students, srole, tabs = room
+    teacher.open(tc, "playground")
+    wait_for(lambda: all(students.page(c).key == "playground" for c in tabs), timeout=T)
+    tc.camera.position = (4.0, -2.0, 1.5)
+    role._set("share_camera", True)
+    for c in tabs:
+        wait_for(lambda c=c: np.allclose(c.camera.position, (4.0, -2.0, 1.5)), timeout=T)
+
+
+def test_projector_style_enlarges_labels_and_lines_and_back(room):
+    teacher, role, tc, students, srole, tabs = room
+    teacher.open(tc, "playground")
+    import viser
+
+    def sizes():
+        nodes = viser_adapter.scene_nodes(tc.scene).values()
+        return sorted(float(h.font_screen_scale) for h in nodes if isinstance(h, viser.LabelHandle))
+
+    before = sizes()
+    assert before
+    role._set_projector(tc, True)
+    assert np.allclose(sizes(), np.array(before) * 1.6)
+    teacher.open(tc, "wrench")  # a page opened in projector style is drawn so
+    assert all(s >= 1.6 * 0.8 - 1e-9 for s in sizes())
+    role._set_projector(tc, False)
+    teacher.open(tc, "playground")
+    assert np.allclose(sizes(), before)

@@ -69,7 +69,7 @@ class TeacherRole:
         self.pin = pin
         self.unlocked: set[int] = set()
         self.leader: viser.ClientHandle | None = None
-        self.last_page: dict = {"page": "home", "params": {}}
+        self.followed: dict | None = None  # the state of the last page of the teacher's the class can follow
         self.results_views: list[ConsolePage] = []
         self._dirty = threading.Event()
         self._closed = threading.Event()
@@ -79,8 +79,9 @@ class TeacherRole:
         app.decorators.append(self._decorate)
         app.server.on_client_connect(self._connected)
         app.server.on_client_disconnect(self._disconnected)
+        self._worker_of: dict[int, str] = {}  # hub connection -> the worker name its roster gave
         hub.on_message(self._from_worker)
-        hub.on_disconnect(lambda wid: self._refresh())
+        hub.on_disconnect(self._worker_gone)
         hub.broadcast({"t": "session", "id": session.id, "code": session.code})
         hub.broadcast({"t": "question", "key": None})
         for target, name in ((self._poll, "classroom-lead"), (self._results_loop, "classroom-results")):
@@ -112,17 +113,15 @@ class TeacherRole:
 
     # -- leading -------------------------------------------------------------------------------------------
     def state(self) -> dict | None:
-        """The leading tab's state as students get it, or None when there is nothing to follow."""
+        """The leading tab's state as students get it; while the teacher is on a console page, the last page
+        the class could follow. None before there is any."""
         client = self.leader
         page = self.app.page(client) if client is not None else None
-        if page is None or not page.shared:
-            base = dict(self.last_page, values={})  # the console itself is not followed: its last page is
-            base.update(self.last_values if getattr(self, "last_values", None) else {})
-        else:
-            base = follow.page_state(page)
-            self.last_page = {"page": base["page"], "params": base["params"]}
-            self.last_values = {"values": base["values"]}
-        state = {"t": "state", **base, "locked": self.session.locked, "projector": self.session.projector}
+        if page is not None and page.shared and not page.closed:
+            self.followed = follow.page_state(page)
+        if self.followed is None:
+            return None
+        state = {"t": "state", **self.followed, "locked": self.session.locked, "projector": self.session.projector}
         if self.session.share_camera and client is not None:
             try:
                 cam = client.camera
@@ -130,7 +129,7 @@ class TeacherRole:
                     "position": [float(x) for x in cam.position],
                     "look_at": [float(x) for x in cam.look_at],
                 }
-            except Exception:
+            except Exception:  # no camera reported yet
                 pass
         return state
 
@@ -155,7 +154,9 @@ class TeacherRole:
     def _from_worker(self, wid: int, message: dict) -> None:
         kind = message.get("t")
         if kind == "roster":
-            self.session.set_roster(str(message.get("worker", wid)), list(message.get("students", [])))
+            worker = str(message.get("worker", wid))
+            self._worker_of[wid] = worker
+            self.session.set_roster(worker, list(message.get("students", [])))
         elif kind == "answer":
             qid = message.get("qid")
             learner = str(message.get("learner") or f"{message.get('worker')}:{message.get('tab')}")
@@ -168,6 +169,14 @@ class TeacherRole:
             )
             if isinstance(qid, int):
                 self.session.record(qid, answer)
+        self._refresh()
+
+    def _worker_gone(self, wid: int) -> None:
+        """A worker's connection closed (it died, or is restarting): its students are not here until its
+        successor (or another worker) says so."""
+        worker = self._worker_of.pop(wid, None)
+        if worker is not None:
+            self.session.drop_worker(worker)
         self._refresh()
 
     def _refresh(self) -> None:
@@ -303,7 +312,7 @@ class ConsolePage(Page):
         self.show_results()
 
     def go_back(self, _=None) -> None:
-        last = self.role.last_page
+        last = self.role.followed or {"page": "home", "params": {}}
         self.app.open(self.client, last["page"], **last.get("params", {}))
 
     def show_results(self) -> None:
