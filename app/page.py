@@ -21,9 +21,13 @@ PAGES: dict[str, type[Page]] = {}
 
 
 def register_page(cls: type[Page]) -> type[Page]:
-    """Class decorator: add a Page subclass to PAGES under its `key`."""
+    """Class decorator: add a Page subclass to PAGES under its `key` (one page per key: a second class under
+    a key already taken is an error, not a silent replacement)."""
     if not getattr(cls, "key", ""):
         raise ValueError(f"page class {cls.__name__} has no key")
+    old = PAGES.get(cls.key)
+    if old is not None and (old.__module__, old.__qualname__) != (cls.__module__, cls.__qualname__):
+        raise ValueError(f"page key {cls.key!r} is taken by {old.__module__}.{old.__qualname__}")
     PAGES[cls.key] = cls
     return cls
 

@@ -373,8 +373,8 @@ def test_prismatic_joint_robot(app, tab, tmp_path):
 
 def test_robot_menu_opens_another_robot(app, tab):
     p = app.open(tab, "robot", robot="ur5")
-    assert p.robot_menu.value == "ur5"
-    p.robot_menu.value = "planar_3r"
+    assert p.menu_part.menu.value == "ur5"
+    p.menu_part.menu.value = "planar_3r"
     q = app.page(tab)
     assert q is not p and q.robot.dof == 3 and p.closed
     gone = [v.labels[0].name for v in p.chain.screw_views[3:]]  # joints 4–6: the planar 3R has no such nodes

@@ -16,7 +16,7 @@ import pytest
 
 import screwcore as sc
 from screwlab import cli, viser_adapter
-from screwlab.page import PAGES, Page
+from screwlab.page import PAGES, Page, register_page
 from screwlab.server import App
 from screwlab.testing import open_tab, wait_for
 from tests.conftest import UR5_M, UR5_S
@@ -242,3 +242,16 @@ def test_screwlab_robot_runs_as_a_command_and_prints_its_url(tmp_path):
     finally:
         proc.terminate()
         proc.wait(10)
+
+
+def test_one_page_class_per_key():
+    from screwlab.pages.robot import RobotPage
+
+    assert PAGES["robot"] is RobotPage
+
+    class Other(Page):
+        key = "robot"
+
+    with pytest.raises(ValueError, match="taken"):
+        register_page(Other)
+    assert PAGES["robot"] is RobotPage

@@ -1,3 +1,3 @@
 """The app's own pages (importing this registers them)."""
 
-from . import playground, robot, robot_debug, wrench  # noqa: F401  (robot_debug replaces robot's page)
+from . import playground, robot, wrench  # noqa: F401

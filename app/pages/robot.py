@@ -1,10 +1,16 @@
-"""The robot view: joint sliders, the joint screws S_i(θ), the tool frame, manipulability, and the
-end-effector twist V_s = J_s θ̇ drawn as its instantaneous screw axis with its helicoidal field."""
+"""The robot page (`screwlab robot [NAME|PATH]`): one page for seeing and for checking a robot.
+
+Its core: joint sliders, the joint screws S_i(θ) on the chain, the tool frame, manipulability, and the
+end-effector twist V_s = J_s θ̇ drawn as its instantaneous screw axis with its helicoidal field. Its parts
+(app/panels/robot_debug.py) add what the author of a robot file needs to check it: choosing or uploading a
+robot, the POE end-effector over the file's own forward kinematics, the Jacobian's columns and the
+dependent joint screws of a singular configuration, the screw lint, a screw editor and the link meshes.
+Each part builds its controls and nodes once and takes its share of every redraw (compute, draw, readout).
+"""
 
 from __future__ import annotations
 
 import math
-from pathlib import Path
 
 import numpy as np
 
@@ -13,6 +19,7 @@ from screwcore import geometry
 
 from .. import viser_adapter
 from ..page import Page, register_page
+from ..panels.robot_debug import JacobianPart, LintPart, MeshesPart, ReferencePart, RobotMenuPart, ScrewEditorPart
 from ..primitives import ChainState, ChainView, MovingScrewAxisView, VelocityFieldView, formatting
 from ..primitives.chain import chain_state, robot_size
 
@@ -27,25 +34,29 @@ def slider_limits(robot: sc.Robot, i: int) -> tuple[float, float]:
 
 
 class RobotState:
-    """One θ, θ̇: the chain (ChainState) and the end-effector twist V_s = J_s θ̇ (None when zero)."""
+    """One θ, θ̇: the chain (ChainState), the end-effector twist V_s = J_s θ̇ (None when zero), and what the
+    parts computed (`parts[part] = ...`)."""
 
     def __init__(self, chain: ChainState, V_s: np.ndarray | None, field=None):
         self.chain = chain
         self.V_s = V_s
         self.field = field  # VelocityFieldView.compute(...) when the field is shown; it has V_s's axis
         self.axis = field.axis if field is not None else (sc.screw_axis(V_s) if V_s is not None else None)
+        self.parts: dict = {}
 
 
 @register_page
-class RobotView(Page):
-    """Any Robot (n joints, revolute or prismatic). Extension points for later issues (meshes, lint panel,
-    URDF overlays): build_gui / build_scene / compute / draw / show_readout, each a plain method."""
+class RobotPage(Page):
+    """Any Robot (n joints, revolute or prismatic), with the parts that check it."""
 
     key = "robot"
     title = "Robot view"
     menu = True
     order = 30
-    description = "A product-of-exponentials robot: joint screws, Jacobian, manipulability, end-effector twist."
+    description = (
+        "A robot's joint screws drawn on it and checked: POE vs the file's own kinematics, Jacobian, "
+        "singularities, screw lint; load shipped, example or uploaded robot files."
+    )
 
     def __init__(
         self,
@@ -56,35 +67,53 @@ class RobotView(Page):
         rates=None,
         theta=None,
         field_density: int = 10,
+        original: sc.Robot | None = None,
         **params,
     ):
         super().__init__(client, app, **params)
         self.robot = robot if isinstance(robot, sc.Robot) else sc.load_robot(robot)
+        self.original = original  # the robot as loaded, when `robot` is an edited copy of it
         n = self.robot.dof
         self.size = robot_size(self.robot)
         theta0 = np.zeros(n) if theta is None else np.asarray(theta, dtype=float)
         rates0 = np.full(n, 0.5) if rates is None else np.asarray(rates, dtype=float)
+        self.menu_part = RobotMenuPart(self)
+        self.lint_part = LintPart(self)  # first: the Jacobian part marks the joints with lint errors
+        self.reference_part = ReferencePart(self)
+        self.jacobian_part = JacobianPart(self)
+        self.editor_part = ScrewEditorPart(self)
+        self.meshes_part = MeshesPart(self)
+        self.parts = [
+            self.menu_part,
+            self.reference_part,
+            self.jacobian_part,
+            self.lint_part,
+            self.editor_part,
+            self.meshes_part,
+        ]
+        self.put = viser_adapter.Assigner()
         self.build_gui(theta0, rates0, field_density)
         self.build_scene(field_density)
-        self.put = viser_adapter.Assigner()
         self.connect()
         with self.lock:
             self.update_layers()
+        if params.get("upload") and self.robot.warnings:
+            self.notify(f"Loaded {params['upload']} with warnings", "  \n".join(self.robot.warnings[:4]), "yellow")
 
     def camera(self):
         centre = self.robot.link_frames[:, :3, 3].mean(axis=0)
         eye = centre + self.size * np.array([1.2, -1.9, 1.1])
         return tuple(eye), tuple(centre)
 
+    def follow_params(self) -> dict:
+        """A student's tab opens the same robot by its menu name (a shipped or example robot)."""
+        return {"robot": self.menu_part.menu_key()}
+
     # -- building --------------------------------------------------------------------------------------
     def build_gui(self, theta0, rates0, field_density: int) -> None:
         gui, robot = self.gui, self.robot
         with self.panel:
-            self.robot_menu = gui.add_dropdown(
-                "robot",
-                list(sc.shipped_robots()) + ([] if self.shipped_key() else [robot.name]),
-                initial_value=self.shipped_key() or robot.name,
-            )
+            self.menu_part.build_gui()
             self.readout = gui.add_markdown("")
             with gui.add_folder("Joints"):
                 self.joint_sliders = []
@@ -102,6 +131,8 @@ class RobotView(Page):
                         )
                     )
                 self.zero = gui.add_button("θ = 0 (home)")
+            for part in self.parts[1:]:
+                part.build_gui()
             with gui.add_folder("Joint rates θ̇", expand_by_default=False):
                 self.rate_sliders = [
                     gui.add_slider(
@@ -119,13 +150,6 @@ class RobotView(Page):
                 self.field_extent = gui.add_slider("field extent (m)", 0.1, top, 0.05, round(0.6 * self.size, 2))
                 self.field_density = gui.add_slider("field points per side", 2, 16, 1, int(field_density))
 
-    def shipped_key(self) -> str | None:
-        """The shipped_robots() name of this robot's file, if it is one of them."""
-        if not self.robot.path:
-            return None
-        mine = Path(self.robot.path).resolve()
-        return next((k for k, p in sc.shipped_robots().items() if Path(p).resolve() == mine), None)
-
     def build_scene(self, field_density: int) -> None:
         self.chain = ChainView(self.scene, self.name("chain"), self.robot)
         self.twist_axis = MovingScrewAxisView(
@@ -134,6 +158,8 @@ class RobotView(Page):
         self.field = VelocityFieldView(
             self.scene, self.name("field"), extent=round(0.6 * self.size, 2), density=field_density
         )
+        for part in self.parts:
+            part.build_scene()
 
     def connect(self) -> None:
         for s in self.joint_sliders + self.rate_sliders:
@@ -144,7 +170,8 @@ class RobotView(Page):
             self.on(c, lambda _: self.update_layers())
         self.on(self.field_extent, lambda _: self.update(), on_loop=True)
         self.on(self.field_density, lambda _: self.update(), on_loop=True)
-        self.on(self.robot_menu, lambda _: self.switch_robot())
+        for part in self.parts:
+            part.connect()
 
     # -- state -----------------------------------------------------------------------------------------
     @property
@@ -160,13 +187,17 @@ class RobotView(Page):
         chain = chain_state(self.robot, self.theta, body=self.chain.mode == "body")
         V = geometry.twist_from_rates(chain.J_s, self.rates)
         if not np.any(np.abs(V) > 1e-12):
-            return RobotState(chain, None)
-        field = None
-        if self.show_field.value:
-            field = self.field.compute(
-                V, near=chain.T[:3, 3], extent=self.field_extent.value, density=int(self.field_density.value)
-            )
-        return RobotState(chain, V, field)
+            state = RobotState(chain, None)
+        else:
+            field = None
+            if self.show_field.value:
+                field = self.field.compute(
+                    V, near=chain.T[:3, 3], extent=self.field_extent.value, density=int(self.field_density.value)
+                )
+            state = RobotState(chain, V, field)
+        for part in self.parts:
+            state.parts[part] = part.compute(state)
+        return state
 
     def update(self) -> None:
         state = self.compute()
@@ -175,6 +206,8 @@ class RobotView(Page):
         self.show_readout(state)
 
     def draw(self, state: RobotState) -> None:
+        for part in self.parts:  # labels and highlights go on the chain before it is drawn
+            part.draw(state)
         self.chain.draw(state.chain)
         moving = state.V_s is not None
         self.put(self.twist_axis.root, "visible", moving and self.show_twist_axis.value)
@@ -183,9 +216,12 @@ class RobotView(Page):
             self.twist_axis.update(state.axis, anchor=state.chain.T[:3, 3])
         if moving and state.field is not None:
             self.field.draw(state.field)
+        for part in self.parts:
+            part.draw_after(state)
 
     def set_screw_frame(self) -> None:
         self.chain.set_mode(self.screw_frame.value)
+        self.update()  # the labels' ω and q in the new frame
 
     def update_layers(self) -> None:
         self.chain.screws_visible = self.show_screws.value
@@ -197,12 +233,18 @@ class RobotView(Page):
             lo, hi = s.min, s.max
             s.value = float(np.clip(0.0, lo, hi))
 
-    def switch_robot(self) -> None:
-        key = self.robot_menu.value
-        if key == (self.shipped_key() or self.robot.name) or self.app is None:
-            return
-        robot = sc.load_robot(key)
-        self.app.open(self.client, "robot", robot=robot)
+    def reopen(self, robot: sc.Robot, **params) -> None:
+        """Open the robot page for `robot` in this tab; if that fails, this robot again (and say why)."""
+        if self.app is None:
+            raise RuntimeError("no app to open pages with")
+        keep = {"theta": self.theta, "rates": self.rates, "original": self.original}  # read before closing
+        try:
+            self.app.open(self.client, "robot", robot=robot, **params)
+        except Exception as exc:
+            self.app.open(self.client, "robot", robot=self.robot, **keep)
+            errors = [str(f) for f in sc.robots.lint(robot) if f.severity == "error"]
+            why = f" (screw lint: {errors[0]})" if errors else ""
+            raise ValueError(f"cannot draw {robot.name}: {exc}{why}; {self.robot.name} is shown again") from exc
 
     def show_readout(self, state: RobotState) -> None:
         c = state.chain
@@ -222,3 +264,5 @@ class RobotView(Page):
         for w in self.robot.warnings[:3]:
             lines.append(f"⚠ {w}")
         self.put(self.readout, "content", "  \n".join(lines))
+        for part in self.parts:
+            part.readout(state)

@@ -23,6 +23,8 @@ BODY = (205, 170, 90)
 BOLT = (120, 120, 130)
 PATH = (230, 60, 140)
 ELLIPSOID = (80, 200, 200)
+DEPENDENT = (250, 200, 0)  # joint screws of a minimal dependent set at a singular configuration
+LINT_ERROR = (230, 30, 30)  # joints with a lint error
 
 # plain colours, for scenes that name an object by its colour
 RED, GREEN, BLUE = (220, 50, 47), (40, 160, 60), (38, 110, 210)

@@ -1,0 +1,362 @@
+"""The robot page's parts for checking a robot file: each builds its own controls and scene nodes and takes
+its share of every redraw. A part's hooks, all optional: build_gui() (inside the page's panel), build_scene(),
+connect(), compute(state) -> its data for this θ (kept in state.parts[part]), draw(state) before the chain is
+drawn (labels, highlights), draw_after(state), readout(state). Numbers come from screwcore; the text from
+robot_readouts.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import dataclasses
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+import screwcore as sc
+from screwcore import geometry
+from screwcore.robots import RobotFileError, example_robots, lint, pose_error
+from screwcore.robots.configuration import axis_points
+from screwcore.robots.singularity import singularity_report_from_jacobian
+
+from ..primitives import palette
+from ..primitives.reference_frame import ReferenceFrameView
+from ..primitives.robot_meshes import RobotMeshesView
+from ..robot_upload import load_upload
+from . import robot_readouts as text
+
+MAX_SCREW = 1e6  # largest |entry| of an edited screw
+
+
+def example_names() -> list[str]:
+    """["example:NAME", ...] when example-robot-data is installed, else []."""
+    try:
+        return [f"example:{k}" for k in example_robots()]
+    except RobotFileError:
+        return []
+
+
+class Part:
+    """A part of the robot page (see the module docstring); the default hooks do nothing."""
+
+    def __init__(self, page):
+        self.page = page
+
+    @property
+    def gui(self):
+        return self.page.gui
+
+    @property
+    def robot(self) -> sc.Robot:
+        return self.page.robot
+
+    def build_gui(self) -> None: ...
+
+    def build_scene(self) -> None: ...
+
+    def connect(self) -> None: ...
+
+    def compute(self, state):
+        return None
+
+    def draw(self, state) -> None: ...
+
+    def draw_after(self, state) -> None: ...
+
+    def readout(self, state) -> None: ...
+
+
+class RobotMenuPart(Part):
+    """Which robot: the shipped ones, example-robot-data's, or a file uploaded from the browser."""
+
+    def build_gui(self) -> None:
+        options = list(sc.shipped_robots()) + example_names()
+        key = self.menu_key()
+        self.menu = self.gui.add_dropdown("robot", options if key in options else [*options, key], initial_value=key)
+        self.upload = self.gui.add_upload_button(
+            "Load a robot file…",
+            icon="upload",
+            hint="a screw list or DH table (.yaml, .yml, .json) or a URDF; a URDF's meshes cannot be "
+            "uploaded with it, so its links are drawn as simple shapes",
+        )
+
+    def connect(self) -> None:
+        self.page.on(self.menu, lambda _: self.switch_robot())
+        self.upload.on_upload(self.page.guard(lambda _: self.load_uploaded(), title="Could not load the uploaded file"))
+
+    def _key_in(self, names: dict, prefix: str = "") -> str | None:
+        if not self.robot.path:
+            return None
+        mine = Path(self.robot.path).resolve()
+        return next((f"{prefix}{k}" for k, p in names.items() if Path(p).resolve() == mine), None)
+
+    def shipped_key(self) -> str | None:
+        """The shipped_robots() name of this robot's file, if it is one of them."""
+        return self._key_in(sc.shipped_robots())
+
+    def example_key(self) -> str | None:
+        try:
+            return self._key_in(example_robots(), "example:")
+        except RobotFileError:
+            return None
+
+    def menu_key(self) -> str:
+        """This robot's entry in the menu: its shipped or example name, else its own name (edited, uploaded)."""
+        key = None if self.page.original is not None else (self.shipped_key() or self.example_key())
+        return key or self.robot.name
+
+    def switch_robot(self) -> None:
+        key = self.menu.value
+        if key == self.menu_key() or self.page.app is None:
+            return
+        try:
+            with self.loading(key):
+                robot = sc.load_robot(key)
+        except Exception:
+            self.menu.value = self.menu_key()  # the menu shows the robot still on screen
+            raise
+        self.page.reopen(robot)
+
+    @contextlib.contextmanager
+    def loading(self, what: str):
+        """A 'Loading …' notification in this tab while the block runs (meshes can take seconds)."""
+        note = self.page.client.add_notification(
+            title=f"Loading {what}…", body="reading the file and its meshes", loading=True, with_close_button=False
+        )
+        try:
+            yield
+        finally:
+            if note is not None:
+                note.remove()
+
+    def load_uploaded(self) -> None:
+        f = self.upload.value
+        if not f.name:
+            return
+        try:
+            with self.loading(Path(f.name).name):
+                robot = load_upload(f.name, f.content)
+        except RobotFileError as exc:
+            self.page.notify(f"Could not load {Path(f.name).name}", str(exc))
+            return
+        self.page.reopen(robot, upload=Path(f.name).name)
+
+
+@dataclass
+class ReferenceState:
+    T_ref: np.ndarray | None = None  # robot.reference_fk(θ)
+    dp: float | None = None  # position error (m) of the POE end-effector against T_ref
+    dr: float | None = None  # orientation error (rad)
+    problem: str = ""
+
+
+class ReferencePart(Part):
+    """The POE end-effector over the file's own forward kinematics (URDF, DH), with the error."""
+
+    def build_gui(self) -> None:
+        with self.gui.add_folder("POE vs the file's kinematics"):
+            self.text = self.gui.add_markdown("")
+
+    def build_scene(self) -> None:
+        robot = self.robot
+        label = f"reference end-effector ({robot.reference or 'the file'})"
+        self.view = (
+            ReferenceFrameView(self.page.scene, self.page.name("reference"), label, axes_length=0.3 * self.page.size)
+            if robot.reference_fk is not None
+            else None
+        )
+
+    def compute(self, state) -> ReferenceState:
+        out = ReferenceState()
+        if self.robot.reference_fk is not None:
+            theta = state.chain.theta
+            try:
+                out.T_ref = np.asarray(self.robot.reference_fk(theta), dtype=float).reshape(4, 4)
+                dp, dr = pose_error(state.chain.T, out.T_ref)  # = reference_error, one reference call
+                out.dp, out.dr = float(dp), float(dr)
+            except Exception as exc:  # a reference that cannot be evaluated is reported, not fatal
+                out.problem = f"the reference kinematics failed: {type(exc).__name__}: {exc}"
+        return out
+
+    def draw_after(self, state) -> None:
+        d: ReferenceState = state.parts[self]
+        if self.view is not None:
+            self.page.put(self.view.root, "visible", d.T_ref is not None)
+            if d.T_ref is not None:
+                self.view.update(state.chain.T, d.T_ref)
+
+    def readout(self, state) -> None:
+        d: ReferenceState = state.parts[self]
+        if self.robot.reference_fk is None:
+            note = (
+                f"**{self.robot.name}** is a screw list: it has no forward kinematics of its own to compare "
+                "the POE end-effector with (its screws are its definition). Edit a joint screw below to "
+                "compare the edited robot with the file."
+            )
+        else:
+            note = d.problem
+        self.page.put(self.text, "content", text.reference_text(self.robot.reference, d.dp, d.dr, note))
+
+
+@dataclass
+class JacobianState:
+    J: np.ndarray  # (6, n) the drawn columns: J_s, or J_b in "body" mode
+    omega: np.ndarray  # (n, 3) ω of each drawn column
+    q: np.ndarray  # (n, 3) the labelled point on each drawn axis (in end-effector coordinates for J_b)
+    report: object  # singularity_report(robot, θ), from the J_s already computed
+
+
+class JacobianPart(Part):
+    """The Jacobian's columns, the singularity verdict, and the joint screws labelled with ω, q and h;
+    the dependent screws of a singular configuration drawn in yellow, joints with lint errors in red."""
+
+    def build_gui(self) -> None:
+        with self.gui.add_folder("Jacobian and singularity"):
+            self.text = self.gui.add_markdown("")  # the singularity verdict, then J's columns
+
+    def build_scene(self) -> None:
+        self.axis_points = axis_points(self.robot)  # joint axis points in link-frame coordinates: q of the labels
+
+    def compute(self, state) -> JacobianState:
+        c = state.chain
+        body = self.page.chain.mode == "body" and c.J_b is not None
+        J = c.J_b if body else c.J_s
+        n = self.robot.dof
+        q = np.einsum("nij,nj->ni", c.frames[:n, :3, :3], self.axis_points) + c.frames[:n, :3, 3]
+        if body:
+            q = geometry.to_frame(c.T, q)
+        report = singularity_report_from_jacobian(self.robot, c.J_s, singular_values=c.singular_values)
+        return JacobianState(J=J, omega=J[:3].T.copy(), q=q, report=report)
+
+    def draw(self, state) -> None:
+        d: JacobianState = state.parts[self]
+        body = self.page.chain.mode == "body"
+        dependent = set(d.report.dependent)
+        errors = self.page.lint_part.error_joints
+        labels = []
+        for i, name in enumerate(self.robot.joint_names):
+            mark = " ⚠ lint error" if i in errors else (" ⚠ dependent" if i in dependent else "")
+            labels.append(text.screw_label(f"{name} (body)" if body else name, d.omega[i], d.q[i], mark))
+        self.page.chain.set_labels(labels)
+        self.page.chain.set_highlight(
+            {i: palette.DEPENDENT for i in dependent} | {i: palette.LINT_ERROR for i in errors}
+        )
+
+    def readout(self, state) -> None:
+        d: JacobianState = state.parts[self]
+        c = state.chain
+        verdict = text.singularity_text(d.report, c.sigma_min, c.condition)
+        table = text.jacobian_table(
+            self.robot.joint_names, d.J, d.report.dependent, body=self.page.chain.mode == "body"
+        )
+        self.page.put(self.text, "content", f"{verdict}\n\n{table}")
+
+
+class LintPart(Part):
+    """The screw lint's findings and the loader's warnings."""
+
+    def __init__(self, page):
+        super().__init__(page)
+        self.findings = lint(page.robot)
+        names = page.robot.joint_names
+        self.error_joints = sorted({names.index(f.joint) for f in self.findings if f.severity == "error" and f.joint})
+
+    def build_gui(self) -> None:
+        opened = bool(self.findings or self.robot.warnings)
+        with self.gui.add_folder("Screw lint", expand_by_default=opened):
+            self.text = self.gui.add_markdown(text.lint_text(self.findings, self.robot.warnings))
+
+
+class ScrewEditorPart(Part):
+    """Change one home screw S_i = (ω, v); the edited robot's POE frame is then compared with the file."""
+
+    def build_gui(self) -> None:
+        gui, robot = self.gui, self.robot
+        with gui.add_folder("Edit a joint screw", expand_by_default=False):
+            gui.add_markdown("Change one home screw S_i = (ω, v); the POE frame is then compared with the file.")
+            self.joint = gui.add_dropdown("joint", self.joint_labels())
+            S = robot.screws[0] if robot.dof else np.zeros(6)
+            self.omega = gui.add_vector3("ω", tuple(float(x) for x in S[:3]), step=0.001)
+            self.v = gui.add_vector3("v", tuple(float(x) for x in S[3:]), step=0.001)
+            self.apply = gui.add_button("Apply to this joint")
+            self.revert = gui.add_button("Back to the file's screws", disabled=self.page.original is None)
+
+    def connect(self) -> None:
+        on = self.page.on
+        on(self.joint, lambda _: self.show_joint())
+        on(self.apply, lambda _: self.apply_edit())
+        on(self.revert, lambda _: self.revert_edit())
+
+    def joint_labels(self) -> list[str]:
+        return [f"{i + 1}: {n}" for i, n in enumerate(self.robot.joint_names)] or ["(no joints)"]
+
+    def index(self) -> int:
+        labels = self.joint_labels()
+        return labels.index(self.joint.value) if self.joint.value in labels else 0
+
+    def show_joint(self) -> None:
+        S = self.robot.screws[self.index()]
+        self.omega.value = tuple(float(x) for x in S[:3])
+        self.v.value = tuple(float(x) for x in S[3:])
+
+    def apply_edit(self) -> None:
+        page = self.page
+        if self.robot.dof == 0:
+            return
+        S = np.array([*self.omega.value, *self.v.value], dtype=float)
+        if not np.all(np.isfinite(S)) or np.abs(S).max() > MAX_SCREW:
+            raise ValueError(f"screw: ω and v must be finite numbers up to {MAX_SCREW:g}, got {S.tolist()}")
+        if np.abs(S).max() < 1e-12:
+            raise ValueError("screw: (ω, v) = 0 moves nothing; a joint needs ω ≠ 0 (revolute) or v ≠ 0 (prismatic)")
+        original = page.original or self.robot
+        screws = self.robot.screws.copy()
+        screws[self.index()] = S
+        if original.reference_fk is not None:
+            ref_fk, ref = original.reference_fk, original.reference
+        else:
+            ref_fk, ref = original.fk, "the file's screws"
+        edited = dataclasses.replace(
+            self.robot,
+            name=f"{original.name} (edited)",
+            screws=screws,
+            reference_fk=ref_fk,
+            reference=ref,
+            warnings=list(original.warnings),
+        )
+        joint = self.joint.value
+        page.reopen(edited, original=original, theta=page.theta, rates=page.rates)
+        new = page.app.page(page.client)
+        if new is not None and new is not page:
+            new.editor_part.joint.value = joint  # the editor stays on the joint just edited
+
+    def revert_edit(self) -> None:
+        page = self.page
+        if page.original is not None:
+            page.reopen(page.original, theta=page.theta, rates=page.rates)
+
+
+class MeshesPart(Part):
+    """A URDF's link meshes, hung below the chain's body nodes (they follow the sliders by themselves)."""
+
+    def build_gui(self) -> None:
+        self.show_meshes = self.show_sticks = None
+        if self.robot.meshes:
+            with self.gui.add_folder("Meshes"):
+                self.show_meshes = self.gui.add_checkbox("link meshes", True)
+                self.show_sticks = self.gui.add_checkbox("stick-figure links", False)
+
+    def build_scene(self) -> None:
+        page = self.page
+        self.view = (
+            RobotMeshesView(page.scene, page.name("meshes"), self.robot, page.chain.bodies)
+            if self.robot.meshes
+            else None
+        )
+        if self.view is not None:
+            page.chain.links.visible = False
+
+    def connect(self) -> None:
+        if self.view is not None:
+            self.page.on(self.show_meshes, lambda _: setattr(self.view, "visible", self.show_meshes.value))
+            self.page.on(self.show_sticks, lambda _: setattr(self.page.chain.links, "visible", self.show_sticks.value))
