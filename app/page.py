@@ -93,6 +93,7 @@ class Page:
         self.lock = threading.RLock()
         self.closed = False
         self._owned: list[Any] = []
+        self._pending: set[int] = set()  # controls whose browser change has a redraw queued on the loop
         self.root_name = "/" + (self.key or "page")
         self.root = self.scene.add_frame(self.root_name, show_axes=False)
         self.panel = self.gui.add_folder(self.title or self.key or "Page")
@@ -117,21 +118,22 @@ class Page:
     def on(self, handle, fn, *, on_loop: bool = False):
         """Register fn as the guarded, locked on_update / on_click callback of a GUI handle.
 
-        on_loop=True, for callbacks that only recompute and redraw: a change that comes from the browser
-        runs fn on viser's event loop instead of its thread pool (that hop cost about 0.4 ms of a robot
-        view's 4–5 ms per slider move), unless another thread is inside this page (then fn goes to a
-        pool thread, so the loop never waits for the page lock); an assignment made on the server still
-        runs fn at once in the assigning thread, as viser runs plain callbacks. fn must not wait for the
-        event loop."""
+        on_loop=True, for callbacks that only recompute and redraw from the controls' current values: a
+        change that comes from the browser runs fn on viser's event loop instead of its thread pool (that
+        hop cost about 0.4 ms of a robot view's 4–5 ms per slider move), unless another thread is inside this
+        page (then fn goes to a pool thread, so the loop never waits for the page lock); changes of one
+        control that pile up while the loop is busy are drawn once, with the latest value (fn is queued
+        behind the changes already received, and a change finding it queued adds nothing); an assignment
+        made on the server still runs fn at once in the assigning thread, as viser runs plain callbacks.
+        fn must not wait for the event loop."""
         cb = self.guard(fn)
-        register = handle.on_click if isinstance(handle, viser.GuiButtonHandle) else handle.on_update
         if not on_loop:
+            register = handle.on_click if isinstance(handle, viser.GuiButtonHandle) else handle.on_update
             register(cb)
             return handle
 
-        async def from_browser(event):
-            if event.client is None:
-                return  # an assignment on the server: from_server runs it
+        def redraw(event):  # on viser's event loop, after the changes already received
+            self._pending.discard(id(handle))
             if not self.lock.acquire(blocking=False):
                 asyncio.get_running_loop().run_in_executor(None, cb, event)
                 return
@@ -140,12 +142,13 @@ class Page:
             finally:
                 self.lock.release()
 
-        def from_server(event):
-            if event.client is None:
-                cb(event)
+        def from_browser(event):
+            if id(handle) in self._pending:
+                return  # a redraw for this control is already due: it reads the latest value
+            self._pending.add(id(handle))
+            asyncio.get_running_loop().call_soon(redraw, event)
 
-        register(from_browser)  # first: viser awaits async callbacks in order, then queues plain ones
-        register(from_server)
+        viser_adapter.on_update(handle, from_browser, cb)
         return handle
 
     def own(self, handle):

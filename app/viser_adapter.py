@@ -7,6 +7,8 @@
 - `atomic(scene)`: the scene's batch of updates that the browser applies together.
 - `is_removed(handle)`, `gui_uuid(handle)`, `scene_nodes(scene)`, `node_state(handle)`: what the page
   life cycle and the tests read of a handle.
+- `on_update(handle, from_browser, from_server)`: one callback that viser awaits on its event loop for a change
+  made in a browser and calls at once, in the assigning thread, for an assignment made on the server.
 - `gui_inputs(container)`: every value control below a GUI folder, by the path of labels above it.
 - `sharing_port()`: servers started inside it bind with SO_REUSEPORT, so that several worker processes listen
   on one host:port (screwlab.workers).
@@ -16,6 +18,7 @@ from __future__ import annotations
 
 import contextlib
 import functools
+import inspect
 import logging
 import os
 import threading
@@ -127,6 +130,48 @@ def gui_inputs(container) -> list[tuple[str, object]]:
 
     walk(container, "")
     return out
+
+
+async def _done() -> None:
+    return None
+
+
+class _EitherWay:
+    """A GUI callback viser counts as `async def` (inspect.iscoroutinefunction: it awaits it on its event loop
+    for a browser's change, with no hop to its thread pool) that runs at once when called for an assignment
+    on the server (viser's setter calls every callback synchronously and schedules what returns a
+    coroutine). Python 3.11's inspect recognises a coroutine function by its code object's flags, read from
+    any function-like object: hence the borrowed __code__ of an async def."""
+
+    __code__ = _done.__code__
+    __defaults__ = None
+    __kwdefaults__ = None
+    __annotations__: dict = {}
+
+    def __init__(self, from_browser, from_server):
+        self.__name__ = getattr(from_browser, "__name__", "callback")
+        self._from_browser, self._from_server = from_browser, from_server
+
+    def __call__(self, event):
+        if event.client is None:
+            self._from_server(event)
+            return None
+        self._from_browser(event)
+        return _done()
+
+
+def on_update(handle, from_browser, from_server) -> None:
+    """Register from_browser(event) for a change made in a browser (run on viser's event loop: it must not
+    wait for the loop) and from_server(event) for an assignment made on the server (run in the assigning
+    thread). With the fast path off, from_server alone is registered, as a plain callback (viser then runs a
+    browser's change on its thread pool)."""
+    register = handle.on_click if isinstance(handle, viser.GuiButtonHandle) else handle.on_update
+    cb = _EitherWay(from_browser, from_server)
+    if FAST and inspect.iscoroutinefunction(cb):
+        register(cb)
+        return
+
+    register(from_server)  # then viser runs browser changes on its thread pool: from_server is safe there
 
 
 def is_removed(handle) -> bool:

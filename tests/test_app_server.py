@@ -98,13 +98,45 @@ def test_rapid_slider_updates_leave_the_latest_picture(make_app, monkeypatch):
     real_update = p.update
     monkeypatch.setattr(p, "update", lambda: (real_update(), calls.append(1)))
     values = np.linspace(-1.0, 1.0, 40)
-    for v in values:  # as fast as a browser can send them; viser runs the callbacks on its thread pool
+    for v in values:  # as fast as a browser can send them
         b.set_gui(p.joint_sliders[1], float(v))
-    wait_for(lambda: len(calls) == len(values), timeout=30)
     theta = np.zeros(6)
     theta[1] = values[-1]
-    ee = world_pose(c, p.chain.ee.frame.name)
-    assert np.allclose(ee[:3, 3], sc.fk_space(UR5_M, UR5_S, theta)[:3, 3], atol=1e-5)
+    target = sc.fk_space(UR5_M, UR5_S, theta)[:3, 3]
+    # the picture ends at the latest value; changes that piled up were drawn once (at most one redraw each)
+    wait_for(lambda: np.allclose(world_pose(c, p.chain.ee.frame.name)[:3, 3], target, atol=1e-5), timeout=30)
+    assert 1 <= len(calls) <= len(values)
+
+
+@pytest.mark.skipif(not viser_adapter.FAST, reason="redraws coalesce on viser's event loop (the adapter's fast path)")
+def test_changes_that_pile_up_are_drawn_once_with_the_latest_value(make_app, monkeypatch):
+    """While the event loop is busy, 40 moves of one slider arrive; afterwards the page redraws a few times at
+    most (not 40), and the last picture is the latest value's."""
+    app = make_app("robot", robot="ur5")
+    b, c = app.tab()
+    p = app.page(c)
+    calls = []
+    real_update = p.update
+    monkeypatch.setattr(p, "update", lambda: (real_update(), calls.append(p.joint_sliders[1].value)))
+    busy, release = threading.Event(), threading.Event()
+
+    def block():
+        busy.set()
+        release.wait(10)
+
+    app.server.get_event_loop().call_soon_threadsafe(block)
+    busy.wait(5)
+    values = np.linspace(-1.0, 1.0, 40)
+    for v in values:
+        b.set_gui(p.joint_sliders[1], float(v))
+    time.sleep(0.3)  # the 40 messages reach the server's socket while its loop is blocked
+    release.set()
+    theta = np.zeros(6)
+    theta[1] = values[-1]
+    target = sc.fk_space(UR5_M, UR5_S, theta)[:3, 3]
+    wait_for(lambda: np.allclose(world_pose(c, p.chain.ee.frame.name)[:3, 3], target, atol=1e-5), timeout=30)
+    assert 1 <= len(calls) <= 5, calls
+    assert calls[-1] == pytest.approx(values[-1])
 
 
 def event_loop_thread(app) -> threading.Thread:
@@ -113,6 +145,7 @@ def event_loop_thread(app) -> threading.Thread:
     return wait_for(lambda: seen and seen[0])
 
 
+@pytest.mark.skipif(not viser_adapter.FAST, reason="redraws run on viser's event loop through the adapter's fast path")
 def test_browser_slider_moves_redraw_on_the_event_loop_and_never_wait_for_a_busy_page(make_app, monkeypatch):
     app = make_app("robot", robot="ur5")
     b, c = app.tab()
