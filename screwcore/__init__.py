@@ -90,6 +90,7 @@ from .screw_systems import (
 )
 from .screws import (
     ScrewAxis,
+    force_couple,
     pitch,
     point_velocity,
     reciprocal_basis,
@@ -158,6 +159,7 @@ __all__ = [
     "fk_jacobian_space",
     "fk_space",
     "force_closure",
+    "force_couple",
     "form_closure",
     "forward_dynamics",
     "grasp_map",

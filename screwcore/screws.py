@@ -118,6 +118,15 @@ def wrench_from_force(force, point, couple=0.0) -> np.ndarray:
     return np.concatenate([m, f * np.ones_like(m)], axis=-1)
 
 
+def force_couple(F, point) -> tuple[np.ndarray, np.ndarray]:
+    """(f, c): the force f through `point` q and the couple c = m − q × f that make up F = (m, f), so that
+    wrench_from_force(f, q, c) = F. At a point of F's axis (geometry.wrench_axis) c = h f, h the pitch."""
+    F = as_array(F, "F", (6,))
+    q = as_array(point, "point", (3,))
+    m, f = np.broadcast_arrays(F[..., :3], F[..., 3:])
+    return f.copy(), m - _cross(q, f)
+
+
 def reciprocal_product(V, F):
     """V ∘ F = ω·m + v·f: the power of wrench F on twist V (zero when they are reciprocal)."""
     V = as_array(V, "V", (6,))

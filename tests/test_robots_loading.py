@@ -209,6 +209,21 @@ def test_screw_list_continuous_joint(tmp_path):
     assert robot.joint_types == ["revolute"] and robot.continuous == [True]
 
 
+def test_robot_from_screws_is_the_screw_list_a_file_would_give(tmp_path):
+    # an RRP arm: the prismatic joint is the one whose ω is zero
+    S = np.array([[0, 0, 1.0, 0, 0, 0], [0, 1.0, 0, -0.5, 0, 0], [0, 0, 0, 0, 0, 1.0]])
+    M = np.eye(4)
+    M[:3, 3] = (0.3, 0, 0.5)
+    robot = sc.robots.robot_from_screws(S, M)
+    data = {"M": M.tolist(), "S": S.tolist(), "joint_types": ["revolute", "revolute", "prismatic"]}
+    from_file = sc.load_robot(write(tmp_path, "r.yaml", data))
+    assert robot.joint_types == from_file.joint_types == ["revolute", "revolute", "prismatic"]
+    assert robot.joint_names == from_file.joint_names and np.isinf(robot.limits).all()
+    np.testing.assert_array_equal(robot.link_frames, from_file.link_frames)
+    theta = random_configs(robot, 5)
+    np.testing.assert_allclose(robot.fk(theta), sc.fk_space(M, S, theta), atol=1e-12)
+
+
 # ---- URDF fixtures against yourdfpy ---------------------------------------------------------------------
 
 

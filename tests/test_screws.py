@@ -12,6 +12,7 @@ from scipy.linalg import expm
 from screw_strategies import transforms, twists, unit3, vec
 
 import screwcore as sc
+from screwcore import geometry
 
 # ---------------------------------------------------------------- the worked examples
 
@@ -102,6 +103,26 @@ def test_power_of_a_force_is_force_times_point_velocity(V, f, q, c):
     F = sc.wrench_from_force(f, q, couple=c)
     power = np.dot(f, sc.point_velocity(V, q)) + np.dot(c, V[:3])
     assert sc.reciprocal_product(V, F) == pytest.approx(power, abs=1e-10)
+
+
+def test_force_couple_of_a_worked_example():
+    # 10 N along x through (0, 1, 0) plus 4 N·m about z: F = (0, 0, -6, 10, 0, 0); seen from (0, 1, 0)
+    # it is that force and that couple, from the origin the force and the whole moment
+    f, c = sc.force_couple((0, 0, -6.0, 10, 0, 0), (0, 1.0, 0))
+    np.testing.assert_array_equal(f, (10, 0, 0))
+    np.testing.assert_array_equal(c, (0, 0, 4))
+    f, c = sc.force_couple((0, 0, -6.0, 10, 0, 0), (0, 0, 0))
+    np.testing.assert_array_equal(c, (0, 0, -6))
+
+
+@given(twists(), vec())
+def test_force_couple_rebuilds_the_wrench_and_is_a_pure_pitch_couple_on_the_axis(F, q):
+    f, c = sc.force_couple(F, q)
+    np.testing.assert_allclose(sc.wrench_from_force(f, q, c), F, atol=1e-10)
+    if np.linalg.norm(F[3:]) > 1e-3:
+        axis = geometry.wrench_axis(F)
+        f, c = sc.force_couple(F, axis.point)
+        np.testing.assert_allclose(c, axis.pitch * f, atol=1e-8 * (1 + np.abs(F).max() ** 2))
 
 
 @given(transforms(), twists(), twists())

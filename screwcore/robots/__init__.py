@@ -3,7 +3,7 @@ lint says what is wrong with the screws; singularity_report explains a singular 
 
 from .example_data import example_robots
 from .lint import Finding, SingularityReport, lint, lint_robot, pose_error, reference_error, singularity_report
-from .loading import load_robot, shipped_robots
+from .loading import load_robot, robot_from_screws, shipped_robots
 from .model import Robot, RobotFileError
 
 __all__ = [
@@ -17,6 +17,7 @@ __all__ = [
     "load_robot",
     "pose_error",
     "reference_error",
+    "robot_from_screws",
     "shipped_robots",
     "singularity_report",
 ]

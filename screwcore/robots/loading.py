@@ -179,18 +179,40 @@ def screw_list(data: dict, path: Path) -> Robot:
     from .lint import se3_problem
 
     problem = se3_problem(home)
-    warnings = [f"{path}: {home_key}: {problem}"] if problem else []
-    return Robot(
+    robot = robot_from_screws(
+        S,
+        home,
         name=str(data.get("name", path.stem)),
-        screws=S,
-        home=home,
         joint_names=names,
         joint_types=types,
         limits=np.array(limits, dtype=np.float64).reshape(-1, 2),
-        link_frames=frames_on_axes(S, home),
-        source=str(data.get("source", "")),
-        path=str(path),
-        warnings=warnings,
+        continuous=continuous,
+    )
+    robot.source, robot.path = str(data.get("source", "")), str(path)
+    robot.warnings = [f"{path}: {home_key}: {problem}"] if problem else []
+    return robot
+
+
+def robot_from_screws(S, M, *, name="robot", joint_names=None, joint_types=None, limits=None, continuous=None) -> Robot:
+    """A Robot from space screws S (n, 6) and the home pose M (4, 4), as code holds them (Modern Robotics'
+    Slist is S.T). Defaults: joints named joint1…joint n, prismatic where ω_i = 0 (as screw_axis decides it)
+    and revolute otherwise, unlimited; link frames on the joint axes (frames_on_axes)."""
+    S = np.asarray(S, dtype=np.float64).reshape(-1, 6)
+    M = np.asarray(M, dtype=np.float64)
+    n = S.shape[0]
+    if joint_types is None:
+        from ..screws import ZERO_TOL  # the test screw_axis uses for ω = 0
+
+        w, whole = np.linalg.norm(S[:, :3], axis=1), np.linalg.norm(S, axis=1)
+        joint_types = ["prismatic" if a <= ZERO_TOL * b else "revolute" for a, b in zip(w, whole)]
+    return Robot(
+        name=str(name),
+        screws=S,
+        home=M,
+        joint_names=[f"joint{i + 1}" for i in range(n)] if joint_names is None else list(joint_names),
+        joint_types=list(joint_types),
+        limits=np.tile([-np.inf, np.inf], (n, 1)) if limits is None else limits,
+        link_frames=frames_on_axes(S, M),
         continuous=continuous,
     )
 
