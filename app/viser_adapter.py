@@ -5,6 +5,7 @@
   public setters. The fast path is on when viser's version is one it was written against (TESTED_VERSIONS)
   and the private names it uses exist; SCREWLAB_VISER_FAST=0 switches it off (the scene tests run once so).
 - `atomic(scene)`: the scene's batch of updates that the browser applies together.
+- `stop_server(server)`: stop a ViserServer and wait for its callback threads.
 - `is_removed(handle)`, `gui_uuid(handle)`, `scene_nodes(scene)`, `node_state(handle)`: what the page
   life cycle and the tests read of a handle.
 - `gui_inputs(container)`: every value control below a GUI folder, by the path of labels above it.
@@ -127,6 +128,19 @@ def gui_inputs(container) -> list[tuple[str, object]]:
 
     walk(container, "")
     return out
+
+
+def stop_server(server: viser.ViserServer, timeout: float = 5.0) -> None:
+    """server.stop(), then wait (up to `timeout` s each) for the threads of its callback pool, which stop()
+    shuts down without waiting for them; the calling thread is skipped when it is one of them."""
+    pool = getattr(server, "_thread_executor", None)
+    server.stop()
+    threads = list(getattr(pool, "_threads", ()))
+    if pool is not None:
+        pool.shutdown(wait=False, cancel_futures=True)
+    for t in threads:
+        if t is not threading.current_thread():
+            t.join(timeout)
 
 
 def is_removed(handle) -> bool:

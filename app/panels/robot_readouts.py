@@ -77,3 +77,16 @@ def lint_text(findings, warnings=()) -> str:
 def screw_label(name: str, omega, q, mark: str = "") -> str:
     """The text before 'h = ...' in a joint screw's label: its name, ω and a point q on its axis."""
     return f"{name}  ω = {formatting.vec(np.asarray(omega))}  q = {formatting.vec(np.asarray(q))}{mark}"
+
+
+def chain_text(robot, state) -> str:
+    """A robot at one θ (a ChainState): its joints, θ, the tool position, σ_min(J_s) and the condition number."""
+    kinds = ", ".join(sorted(set(robot.joint_types)))
+    lines = [
+        f"**{robot.name}**: {robot.dof} joints ({kinds})",
+        f"**θ** = {formatting.vec(state.theta)}",
+        f"**tool position** = {formatting.vec(state.T[:3, 3])} m",
+        f"**σ_min(J_s)** = {formatting.num(state.sigma_min)} · **condition** = {formatting.num(state.condition)}"
+        + (" · **singular**: the joint screws are dependent" if state.singular else ""),
+    ]
+    return "  \n".join(lines)

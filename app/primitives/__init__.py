@@ -7,17 +7,18 @@ palette (colours), formatting (readout text), quaternions (wxyz of rotations), s
 from .batched import ArrowsView, PointsView, PolylineView
 from .chain import ChainState, ChainView, chain_state
 from .field import VelocityFieldView
-from .frame import FrameView
+from .frame import FramesView, FrameView
 from .motion import ScrewMotionView
 from .screw_axis import MovingScrewAxisView, ScrewAxesView, ScrewAxisView
-from .twist import TwistView
-from .wrench import WrenchView
+from .twist import TwistsView, TwistView
+from .wrench import WrenchesView, WrenchView
 
 __all__ = [
     "ArrowsView",
     "ChainState",
     "ChainView",
     "FrameView",
+    "FramesView",
     "MovingScrewAxisView",
     "PointsView",
     "PolylineView",
@@ -25,7 +26,9 @@ __all__ = [
     "ScrewAxisView",
     "ScrewMotionView",
     "TwistView",
+    "TwistsView",
     "VelocityFieldView",
     "WrenchView",
+    "WrenchesView",
     "chain_state",
 ]

@@ -50,3 +50,44 @@ class FrameView:
                 self.label = self.scene.add_label(f"{self.prefix}/label", label, font_screen_scale=0.8)
             self.put(self.label, "text", label)
         self.T = T
+
+
+class FramesView:
+    """N poses T (N, 4, 4) as one batched-axes node (N may change between updates: the node is then added
+    again under the same name)."""
+
+    def __init__(self, scene, prefix: str, *, axes_length: float = 0.25, visible: bool = True):
+        self.scene, self.prefix, self.axes_length = scene, prefix, axes_length
+        self.visible_at_start = visible
+        self.handle = None
+        self.n = 0
+        self.put = viser_adapter.Assigner()
+
+    @property
+    def visible(self) -> bool:
+        return self.handle.visible if self.handle is not None else self.visible_at_start
+
+    @visible.setter
+    def visible(self, value: bool) -> None:
+        if self.handle is None:
+            self.visible_at_start = bool(value)
+        else:
+            self.handle.visible = bool(value)
+
+    def update(self, T) -> None:
+        T = np.asarray(T, dtype=float).reshape(-1, 4, 4)
+        q, p = quaternions.wxyz(T[:, :3, :3]), T[:, :3, 3]
+        if len(T) != self.n:
+            visible = self.visible
+            self.handle = self.scene.add_batched_axes(
+                self.prefix,
+                q,
+                p,
+                axes_length=self.axes_length,
+                axes_radius=self.axes_length / 20,
+                visible=visible,
+            )
+            self.n, self.put = len(T), viser_adapter.Assigner()
+        else:
+            self.put.props(self.handle, batched_wxyzs=q, batched_positions=p)
+        self.T = T

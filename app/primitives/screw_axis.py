@@ -19,7 +19,8 @@ class ScrewAxesView(Layer):
     coloured by pitch class. The line and arrow are centred on the axis point nearest the anchor (default:
     the axis point nearest the origin). A pure translation (pitch ∞) is drawn as a free arrow at its anchor.
 
-    Units for the label: twists ("rad/s", "m/s", "m/rad"), wrenches ("N", "N·m", "m").
+    Units for the label: twists ("rad/s", "m/s", "m/rad"), wrenches ("N", "N·m", "m"). labels=False draws
+    no labels (and adds no label nodes).
     """
 
     def __init__(
@@ -60,9 +61,8 @@ class ScrewAxesView(Layer):
             head_radius=thickness * 4,
             head_length=min(0.12, arrow_length * 0.4),
         )
-        self.labels = [
-            scene.add_label(f"{prefix}/label{i}", "", font_screen_scale=0.8, visible=labels) for i in range(count)
-        ]
+        # labels=False adds no label nodes (a batch of many axes)
+        self.labels = [scene.add_label(f"{prefix}/label{i}", "", font_screen_scale=0.8) for i in range(count * labels)]
         self.axes: ScrewAxis | None = None
         self.highlight: dict[int, tuple[int, int, int]] = {}  # axis index -> colour drawn instead of its pitch class
         self.put = viser_adapter.Assigner()

@@ -1,4 +1,5 @@
-"""TwistView: the ω and v arrows of a twist at a reference point, and the velocity of a body point."""
+"""TwistView: the ω and v arrows of a twist at a reference point, and the velocity of a body point;
+TwistsView: the ω and v arrows of many twists, batched."""
 
 from __future__ import annotations
 
@@ -7,6 +8,7 @@ import numpy as np
 import screwcore as sc
 
 from . import formatting, palette
+from .batched import ArrowsView
 from .layer import Layer
 
 _TINY = 1e-12
@@ -63,3 +65,22 @@ class TwistView(Layer):
             self.v_point.update(p, sc.point_velocity(V, p), self.scale, "m/s")
         else:
             self.v_point.handle.visible = self.v_point.label.visible = False
+
+
+class TwistsView(Layer):
+    """N twists V (N, 6) at N reference points (N, 3): the ω arrows and the arrows of the velocities
+    v + ω × ref of the body points at the references, two batched nodes; zero vectors get no arrow."""
+
+    def __init__(self, scene, prefix: str, *, scale: float = 0.5, radius: float = 0.015, visible: bool = True):
+        self.scale = scale
+        self.root = scene.add_frame(prefix, show_axes=False, visible=visible)
+        style = dict(shaft_radius=radius, head_radius=radius * 3, head_length=radius * 8)
+        self.omega = ArrowsView(scene, f"{prefix}/omega", palette.OMEGA, **style)
+        self.v = ArrowsView(scene, f"{prefix}/v", palette.VELOCITY, **style)
+
+    def update(self, V, reference=(0.0, 0.0, 0.0)) -> None:
+        V = np.asarray(V, dtype=float).reshape(-1, 6)
+        ref = np.broadcast_to(np.asarray(reference, dtype=float), (len(V), 3))
+        for view, vectors in ((self.omega, V[:, :3]), (self.v, sc.point_velocity(V, ref))):
+            shown = np.linalg.norm(vectors, axis=1) > _TINY
+            view.update(ref[shown], vectors[shown] * self.scale)

@@ -1,4 +1,5 @@
-"""WrenchView: a force on its line of action, a couple as a curved arrow, and the wrench's axis."""
+"""WrenchView: a force on its line of action, a couple as a curved arrow, and the wrench's axis;
+WrenchesView: many wrenches, batched (forces and axes)."""
 
 from __future__ import annotations
 
@@ -9,8 +10,9 @@ import numpy as np
 from screwcore import geometry
 
 from . import formatting, palette, quaternions, shapes
+from .batched import ArrowsView
 from .layer import Layer
-from .screw_axis import ScrewAxisView
+from .screw_axis import ScrewAxesView, ScrewAxisView
 
 _TINY = 1e-12
 
@@ -85,3 +87,25 @@ class WrenchView(Layer):
             self.couple.wxyz = quaternions.wxyz(pose[:3, :3])
             self.couple_label.text = f"c = {formatting.vec(c)} N·m"
         self.axis.update(axis, anchor=p)
+
+
+class WrenchesView(Layer):
+    """N wrenches F (N, 6): each force f as an arrow at the point of its wrench axis nearest the origin
+    (batched), and the N wrench axes with their pitch (a ScrewAxesView; a pure couple is a free arrow)."""
+
+    def __init__(
+        self, scene, prefix: str, count: int, *, scale: float = 0.5, labels: bool = True, visible: bool = True, **axes
+    ):
+        self.scale = scale
+        self.root = scene.add_frame(prefix, show_axes=False, visible=visible)
+        self.force = ArrowsView(scene, f"{prefix}/force", palette.FORCE, 0.02, 0.06, 0.15)
+        units = dict(units=("N", "N·m", "m"), magnitude_names=("|f|", "|m|"))
+        self.axes = ScrewAxesView(scene, f"{prefix}/axes", count, labels=labels, **units, **axes)
+
+    def update(self, F) -> None:
+        F = np.asarray(F, dtype=float).reshape(-1, 6)
+        axes = geometry.wrench_axis(F)
+        f = F[:, 3:]
+        has_force = np.linalg.norm(f, axis=1) > _TINY
+        self.force.update(np.asarray(axes.point)[has_force], f[has_force] * self.scale)
+        self.axes.update(axes)
