@@ -228,7 +228,7 @@ class FieldHandle(Handle):
 
     def __init__(self, viewer, name, V, *, extent, density, near):
         super().__init__(viewer, name)
-        self.view = VelocityFieldView(viewer.scene, name, extent=extent, density=density)
+        self.view = None
         self._draw(V, extent, density, near)
 
     def _draw(self, V, extent, density, near) -> None:
@@ -238,9 +238,10 @@ class FieldHandle(Handle):
         check.nonzero(rows, "V", "twist")
         extent, density = check.positive(extent, "extent"), check.count(density, "density", 2)
         near = check.points(near, "near", 1)[0]
-        data = self.view.compute(rows[0], near=near, extent=extent, density=density)
         with self.viewer._drawing():
-            self.view.draw(data)
+            if self.view is None:
+                self.view = VelocityFieldView(self.viewer.scene, self.name, extent=extent, density=density)
+            self.view.draw(self.view.compute(rows[0], near=near, extent=extent, density=density))
         self._inputs = dict(V=rows[0], extent=extent, density=density, near=near)
 
     @property
@@ -330,15 +331,18 @@ class PointsHandle(Handle):
 
     def __init__(self, viewer, name, P, *, color, size):
         super().__init__(viewer, name)
-        self.view = PointsView(viewer.scene, name, color, size)
+        self.color, self.size = color, size
+        self.view = None
         self._draw(P)
 
     def _roots(self) -> list:
-        return [self.view.handle]
+        return [] if self.view is None else [self.view.handle]
 
     def _draw(self, points) -> None:
         points = check.points(points, "points")
         with self.viewer._drawing():
+            if self.view is None:
+                self.view = PointsView(self.viewer.scene, self.name, self.color, self.size)
             self.view.update(points)
         self._inputs = dict(points=points)
 

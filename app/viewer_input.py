@@ -90,7 +90,7 @@ def screw_axes(axis, name: str) -> tuple[sc.ScrewAxis, bool]:
 
 def theta(x, n: int, name: str = "theta") -> np.ndarray:
     """One configuration (n,)."""
-    a = as_array(x, name, (n,))
+    a = as_array(x, name)
     if a.shape != (n,):
         raise ValueError(f"{name} must have shape ({n},) (one configuration of {n} joints), got {a.shape}")
     return a.copy()
@@ -98,8 +98,8 @@ def theta(x, n: int, name: str = "theta") -> np.ndarray:
 
 def thetas(x, n: int, name: str = "thetas") -> np.ndarray:
     """A trajectory (m, n) of m ≥ 1 configurations."""
-    a = as_array(x, name, (n,))
-    if a.ndim != 2 or len(a) == 0:
+    a = as_array(x, name)
+    if a.ndim != 2 or a.shape[1] != n or len(a) == 0:
         raise ValueError(f"{name} must have shape (m, {n}) (m configurations of {n} joints), got {a.shape}")
     return a.copy()
 
