@@ -17,8 +17,8 @@ once, so that a script builds its scene and exits (the tests run the examples so
 
 from __future__ import annotations
 
+import atexit
 import contextlib
-import io
 import itertools
 import logging
 import os
@@ -499,7 +499,7 @@ class Viewer:
     background thread; prints its URL (unless quiet). Use it as a context manager or call close()."""
 
     def __init__(self, host: str = "127.0.0.1", port: int = 0, *, quiet: bool = False):
-        with contextlib.redirect_stdout(io.StringIO()):  # viser's banner: the URL is printed below
+        with viser_adapter.quiet():  # viser's banner: the URL is printed below
             self.server = viser.ViserServer(host=host, port=port, verbose=False)
         self.scene, self.gui = self.server.scene, self.server.gui
         self.gui.configure_theme(show_share_button=False, control_width="medium")
@@ -512,6 +512,7 @@ class Viewer:
         self._closed = threading.Event()
         self._counter = itertools.count(1)
         self._playbacks: list[Playback] = []  # every one started, removed or not: close() joins their threads
+        atexit.register(self.close)  # before viser's own stop (atexit runs last-registered first), quietly
         if not quiet:
             print(f"screwlab viewer: {self.url}", flush=True)
 
@@ -568,8 +569,9 @@ class Viewer:
         for p in self._playbacks:
             if threading.current_thread() is not p._thread:
                 p._thread.join(5.0)
-        with contextlib.redirect_stdout(io.StringIO()):  # viser's "Server stopped"
+        with viser_adapter.quiet():  # viser's "Server stopped"
             viser_adapter.stop_server(self.server)
+        atexit.unregister(self.close)
         self._closed.set()
 
     @contextlib.contextmanager
@@ -665,7 +667,7 @@ class Viewer:
         """A robot from a screwcore Robot, a robot file (path, or a shipped name such as "ur5"), or (S, M):
         space screws S (n, 6) (a Modern Robotics Slist (6, n) with layout="mr") and the home pose M. Drawn at
         theta (default zeros); assign handle.theta to move it."""
-        model = check.robot(robot, layout)
+        model = check.robot(robot, layout, name)
         if theta is not None:
             theta = check.theta(theta, model.dof)
         handle = self._add("robot", name, lambda node: RobotHandle(self, node, model, theta))

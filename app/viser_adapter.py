@@ -5,6 +5,7 @@
   public setters. The fast path is on when viser's version is one it was written against (TESTED_VERSIONS)
   and the private names it uses exist; SCREWLAB_VISER_FAST=0 switches it off (the scene tests run once so).
 - `atomic(scene)`: the scene's batch of updates that the browser applies together.
+- `quiet()`: what viser prints (its banner, "Server stopped") goes nowhere, in a terminal and in Jupyter.
 - `stop_server(server)`: stop a ViserServer and wait for its callback threads.
 - `is_removed(handle)`, `gui_uuid(handle)`, `scene_nodes(scene)`, `node_state(handle)`: what the page
   life cycle and the tests read of a handle.
@@ -17,6 +18,7 @@ from __future__ import annotations
 
 import contextlib
 import functools
+import io
 import logging
 import os
 import threading
@@ -128,6 +130,27 @@ def gui_inputs(container) -> list[tuple[str, object]]:
 
     walk(container, "")
     return out
+
+
+@contextlib.contextmanager
+def quiet():
+    """Silence viser's messages while inside: it prints them with rich's global console (which in Jupyter
+    displays them as cell output, past any redirection of stdout), so that console is made quiet."""
+    try:
+        import rich
+
+        console = rich.get_console()
+    except ImportError:
+        console = None
+    was = getattr(console, "quiet", False)
+    with contextlib.redirect_stdout(io.StringIO()):
+        if console is not None:
+            console.quiet = True
+        try:
+            yield
+        finally:
+            if console is not None:
+                console.quiet = was
 
 
 def stop_server(server: viser.ViserServer, timeout: float = 5.0) -> None:
