@@ -503,7 +503,8 @@ class Viewer:
             self.server = viser.ViserServer(host=host, port=port, verbose=False)
         self.scene, self.gui = self.server.scene, self.server.gui
         self.gui.configure_theme(show_share_button=False, control_width="medium")
-        self.scene.configure_environment_map(None)
+        # viser's default environment map stays: without it (configure_environment_map(None)) the links and
+        # joints of a robot render nearly black in Chromium
         self.server.initial_camera.position = (2.2, -3.0, 1.8)
         self.server.initial_camera.look_at = (0.0, 0.0, 0.3)
         self.lock = threading.RLock()
