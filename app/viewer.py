@@ -743,12 +743,16 @@ class Viewer:
 
     # -- removing and saving --------------------------------------------------------------------------------
     def remove(self, handle: Handle) -> None:
-        """Remove what `handle` drew or added (its scene nodes, panel entries and playback thread)."""
+        """Remove what `handle` drew or added (its scene nodes, panel entries and playback thread); removing a
+        robot removes its playbacks too."""
         if not isinstance(handle, Handle) or handle.viewer is not self:
             raise ValueError(f"handle must be one this viewer returned, got {handle!r}")
         with self.lock:
             if handle.removed:
                 return
+            for p in self._playbacks:
+                if p.robot is handle:
+                    self.remove(p)
             handle._remove()
             self.handles.pop(handle.name, None)
 

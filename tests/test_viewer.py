@@ -467,6 +467,16 @@ def test_a_looping_playback_wraps_around_and_stops_when_removed(v):
         v.play(path, robot=play)
 
 
+def test_removing_a_robot_removes_its_playback(v):
+    arm = v.robot((UR5_S, UR5_M), layout="rows")
+    play = v.play(np.linspace(0, 1, 50)[:, None] * np.ones(6), dt=0.005, robot=arm)
+    wait_for(lambda: play.step.value > 0, timeout=30)
+    v.remove(arm)
+    play._thread.join(5)
+    assert play.removed and not play._thread.is_alive() and v.handles == {}
+    assert all(viser_adapter.is_removed(g) for g in (play.step.gui_handle, play.playing))
+
+
 def test_play_needs_a_robot_of_this_viewer(v):
     with pytest.raises(ValueError, match="0 robots"):
         v.play(np.zeros((3, 6)))
