@@ -5,6 +5,8 @@
   public setters. The fast path is on when viser's version is one it was written against (TESTED_VERSIONS)
   and the private names it uses exist; SCREWLAB_VISER_FAST=0 switches it off (the scene tests run once so).
 - `atomic(scene)`: the scene's batch of updates that the browser applies together.
+- `quiet()`: what viser prints (its banner, "Server stopped") goes nowhere, in a terminal and in Jupyter.
+- `stop_server(server)`: stop a ViserServer and wait for its callback threads.
 - `is_removed(handle)`, `gui_uuid(handle)`, `scene_nodes(scene)`, `node_state(handle)`: what the page
   life cycle and the tests read of a handle.
 - `on_update(handle, from_browser, from_server)`: one callback that viser awaits on its event loop for a change
@@ -19,6 +21,7 @@ from __future__ import annotations
 import contextlib
 import functools
 import inspect
+import io
 import logging
 import os
 import threading
@@ -172,6 +175,40 @@ def on_update(handle, from_browser, from_server) -> None:
         return
 
     register(from_server)  # then viser runs browser changes on its thread pool: from_server is safe there
+
+
+@contextlib.contextmanager
+def quiet():
+    """Silence viser's messages while inside: it prints them with rich's global console (which in Jupyter
+    displays them as cell output, past any redirection of stdout), so that console is made quiet."""
+    try:
+        import rich
+
+        console = rich.get_console()
+    except ImportError:
+        console = None
+    was = getattr(console, "quiet", False)
+    with contextlib.redirect_stdout(io.StringIO()):
+        if console is not None:
+            console.quiet = True
+        try:
+            yield
+        finally:
+            if console is not None:
+                console.quiet = was
+
+
+def stop_server(server: viser.ViserServer, timeout: float = 5.0) -> None:
+    """server.stop(), then wait (up to `timeout` s each) for the threads of its callback pool, which stop()
+    shuts down without waiting for them; the calling thread is skipped when it is one of them."""
+    pool = getattr(server, "_thread_executor", None)
+    server.stop()
+    threads = list(getattr(pool, "_threads", ()))
+    if pool is not None:
+        pool.shutdown(wait=False, cancel_futures=True)
+    for t in threads:
+        if t is not threading.current_thread():
+            t.join(timeout)
 
 
 def is_removed(handle) -> bool:
