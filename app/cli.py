@@ -84,15 +84,16 @@ def serve(args: argparse.Namespace, start_page: str = "home", params: dict | Non
                 setup(server)
         else:
             server = workers.Supervisor(args.argv, args.host, args.port, count).start()
-            url = f"http://{args.host}:{server.port}"
-            if args.port not in (0, server.port):
-                print(f"screwlab: port {args.port} is busy; using port {server.port} instead", flush=True)
-            print(f"screwlab: serving {start_page} on {url}  ({count} worker processes; Ctrl-C to stop)", flush=True)
     except (OSError, RuntimeError) as exc:
         print(f"screwlab: cannot serve on {args.host}:{args.port}: {exc}", file=sys.stderr)
         return 1
     signal.signal(signal.SIGTERM, _interrupt)  # `kill` stops it as Ctrl-C does (the workers too)
     try:
+        if count > 1:  # (start() printed the URL of a single process)
+            url = f"http://{args.host}:{server.port}"
+            if args.port not in (0, server.port):
+                print(f"screwlab: port {args.port} is busy; using port {server.port} instead", flush=True)
+            print(f"screwlab: serving {start_page} on {url}  ({count} worker processes; Ctrl-C to stop)", flush=True)
         while True:
             time.sleep(3600)
     except KeyboardInterrupt:
