@@ -102,7 +102,9 @@ def test_exp_log_se3_round_trip_and_modern_robotics(T):
     V = sc.log_se3(T)
     assert np.linalg.norm(V[:3]) <= math.pi + 1e-15
     np.testing.assert_allclose(sc.exp_se3(V), T, atol=1e-12)
-    if np.linalg.norm(V[:3]) < math.pi - 1e-3:  # MR's log is ambiguous in sign near π
+    # MR's log is ambiguous in sign near π, and below ~1e-8 rad its acos input (tr R − 1)/2 rounds to 1, where it
+    # returns no rotation at all (a 1e-9 rad turn came back as 0): compare only where MR's own log is exact
+    if 1e-7 < np.linalg.norm(V[:3]) < math.pi - 1e-3:
         np.testing.assert_allclose(sc.vee(mr.MatrixLog6(T)), V, atol=1e-9)
 
 
