@@ -1,8 +1,8 @@
 """The `screwlab` command: serve the app, or open one page directly.
 
 Every subcommand is one function that adds its parser and sets `run`: the app's own are in SUBCOMMANDS
-below, an extension's are registered with screwlab.extensions.register_subcommand. add_network_options
-and serve are the helpers they share.
+below, an extension's are registered with screwlab.extensions.register_subcommand. add_serving_options
+(network and records options), open_records and serve are the helpers they share.
 """
 
 from __future__ import annotations
@@ -26,6 +26,10 @@ Without a subcommand it serves the home screen on http://127.0.0.1:8080 (open it
 the home screen lists the twist playground, the wrench playground, the robot view and the lessons.
 A subcommand opens one page directly. Each takes --host and --port; a busy port is replaced by the
 next free one, and the URL actually used is printed. Stop with Ctrl-C.
+
+Learner progress is saved in records.sqlite3 in the user data directory (--data-dir DIR or
+$SCREWLAB_DATA_DIR to put it elsewhere, --no-records to save nothing); `screwlab progress` shows it.
+Nothing is sent anywhere.
 """
 
 
@@ -44,12 +48,49 @@ def add_network_options(parser: argparse.ArgumentParser, defaults: bool) -> None
     )
 
 
+def add_records_options(parser: argparse.ArgumentParser, defaults: bool) -> None:
+    d = (lambda v: v) if defaults else (lambda v: argparse.SUPPRESS)
+    parser.add_argument(
+        "--data-dir",
+        default=d(None),
+        metavar="DIR",
+        help="where learner records are kept (default: $SCREWLAB_DATA_DIR, else the user data directory)",
+    )
+    parser.add_argument(
+        "--no-records", action="store_true", default=d(False), help="keep no records: progress lasts until exit"
+    )
+
+
+def add_serving_options(parser: argparse.ArgumentParser, defaults: bool) -> None:
+    """--host, --port, --data-dir and --no-records (defaults=False on a subcommand: the main parser's apply)."""
+    add_network_options(parser, defaults)
+    add_records_options(parser, defaults)
+
+
+def open_records(args: argparse.Namespace):
+    """The learner records the options ask for: Records in --data-dir (or the default), or in memory."""
+    from .records import Records
+
+    if getattr(args, "no_records", False):
+        return Records(None)
+    return Records.in_dir(getattr(args, "data_dir", None))
+
+
 def start(args: argparse.Namespace, start: str = "home", params: dict | None = None, out=None):
     """Start the App and print its URL (and the port actually used, when the asked one was busy)."""
     from .server import App
 
     out = out or sys.stdout
-    app = App(host=args.host, port=args.port, start=start, start_params=params)
+    records = open_records(args)
+    try:
+        app = App(host=args.host, port=args.port, start=start, start_params=params, records=records)
+    except BaseException:
+        records.close()
+        raise
+    if records.path is None:
+        print("screwlab: keeping no records (--no-records)", file=out, flush=True)
+    elif not records.in_memory:
+        print(f"screwlab: learner records in {records.path}", file=out, flush=True)
     if args.port not in (0, app.port):
         print(f"screwlab: port {args.port} is busy; using port {app.port} instead", file=out, flush=True)
     print(f"screwlab: serving {start} on {app.url}  (Ctrl-C to stop)", file=out, flush=True)
@@ -113,13 +154,13 @@ def _home(args) -> int:
 
 def _playground(sub) -> None:
     p = sub.add_parser("playground", help="the twist playground: a screw axis, its field and motion")
-    add_network_options(p, False)
+    add_serving_options(p, False)
     p.set_defaults(run=lambda a: serve(a, "playground"))
 
 
 def _wrench(sub) -> None:
     p = sub.add_parser("wrench", help="the wrench playground: force, point of application, couple")
-    add_network_options(p, False)
+    add_serving_options(p, False)
     p.set_defaults(run=lambda a: serve(a, "wrench"))
 
 
@@ -131,7 +172,7 @@ def _robot(sub) -> None:
     )
     p.add_argument("--base-link", help="URDF: the chain's base link (default: the root)")
     p.add_argument("--tip-link", help="URDF: the chain's tip link (default: the end of the longest chain)")
-    add_network_options(p, False)
+    add_serving_options(p, False)
     p.set_defaults(run=_run_robot)
 
 
@@ -164,7 +205,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="screwlab", description=DESCRIPTION, formatter_class=argparse.RawDescriptionHelpFormatter
     )
-    add_network_options(parser, True)
+    add_serving_options(parser, True)
     parser.set_defaults(run=_home)
     sub = parser.add_subparsers(title="subcommands", metavar="COMMAND")
     load_extensions()

@@ -1,9 +1,10 @@
-"""The app's public registry for extensions: pages, `screwlab` subcommands and questions for a class.
+"""The app's public registry for extensions: pages, `screwlab` subcommands, questions for a class and the home
+screen's Continue.
 
 An extension is a module named by an entry point of the group "screwlab.extensions" (pyproject.toml);
 importing it registers its pages (`register_page`, in screwlab.page), its subcommands
-(`register_subcommand`) and the questions its pages can put to a class (`register_questions`). The lessons
-are one: screwlab itself never imports them by name.
+(`register_subcommand`), the questions its pages can put to a class (`register_questions`) and where a
+learner can pick up (`register_resume`). The lessons are one: screwlab itself never imports them by name.
 """
 
 from __future__ import annotations
@@ -11,7 +12,7 @@ from __future__ import annotations
 import logging
 import threading
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from importlib import import_module
 from importlib.metadata import entry_points
 
@@ -20,6 +21,7 @@ log = logging.getLogger("screwlab")
 GROUP = "screwlab.extensions"
 SUBCOMMANDS: list[Callable] = []  # each adds its parser(s) to the `screwlab` subparsers
 QUESTION_SOURCES: list[Callable] = []  # each maps (page key, page params) to the questions of that page
+RESUMES: list[Callable] = []  # each fn(app, learner) -> Resume | None
 _loaded: list[str] = []
 _lock = threading.Lock()
 
@@ -66,6 +68,26 @@ def questions_for(page_key: str, params: dict) -> list[Question]:
     for source in QUESTION_SOURCES:
         out += list(source(page_key, params) or ())
     return out
+
+
+@dataclass(frozen=True)
+class Resume:
+    """Where a learner can pick up, offered first on the home screen: the button's label, one line of
+    Markdown under it, the page (a PAGES key) and its parameters, and when the learner was there (the
+    most recent Resume is offered; 0 for a first start)."""
+
+    label: str
+    detail: str
+    page: str
+    params: dict = field(default_factory=dict)
+    at: float = 0.0
+
+
+def register_resume(fn: Callable) -> Callable:
+    """Decorator: fn(app, learner) -> Resume | None, asked each time a home screen opens."""
+    if fn not in RESUMES:
+        RESUMES.append(fn)
+    return fn
 
 
 def load_extensions() -> list[str]:

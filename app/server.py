@@ -1,4 +1,4 @@
-"""The App: one viser server, one Page per browser tab."""
+"""The App: one viser server, one Page per browser tab, one learner per tab (the records')."""
 
 from __future__ import annotations
 
@@ -10,7 +10,9 @@ from typing import Any
 import viser
 
 from . import viser_adapter
-from .page import PAGES, Page, guarded, notify_error, register_page
+from .learners import Learners
+from .page import PAGES, Page, guarded, notify_error
+from .records import Learner, Records
 
 log = logging.getLogger("screwlab")
 
@@ -27,7 +29,8 @@ def _load_pages() -> None:
 
 
 class App:
-    """Owns the ViserServer; every new tab opens `start` (a PAGES key) with `start_params`."""
+    """Owns the ViserServer and the learner records; every new tab finds its learner (app.learner(client))
+    and opens `start` (a PAGES key) with `start_params`. Without `records` nothing outlasts the process."""
 
     def __init__(
         self,
@@ -37,6 +40,7 @@ class App:
         start_params: dict[str, Any] | None = None,
         verbose: bool = False,
         share_port: bool = False,
+        records: Records | None = None,
     ):
         _load_pages()
         if start not in PAGES:
@@ -44,6 +48,10 @@ class App:
         self.start = start
         self.start_params = dict(start_params or {})
         self.requested_port = port
+        self.records = records if records is not None else Records(None)
+        self.learners = Learners(self.records)
+        self._told: dict[int, int] = {}  # tab -> the number of records faults it has been told about
+        self.records.subscribe(lambda _: self._tell_everyone())
         with viser_adapter.sharing_port() if share_port else contextlib.nullcontext():  # one of several workers
             self.server = viser.ViserServer(host=host, port=port, verbose=verbose)
         self.pages: dict[int, Page] = {}
@@ -68,9 +76,35 @@ class App:
     def url(self) -> str:
         return f"http://{self.host}:{self.port}"
 
+    def learner(self, client) -> Learner:
+        """The tab's learner."""
+        return self.learners.of(client)
+
+    def _tell(self, client) -> None:
+        """Show the records' current fault to this tab, once."""
+        notice, serial = self.records.notice, self.records.faults
+        if notice is None or self._told.get(client.client_id, 0) >= serial:
+            return
+        self._told[client.client_id] = serial
+        try:
+            client.add_notification(
+                title="Progress is not being saved to disk", body=notice, color="yellow", auto_close_seconds=30.0
+            )
+        except Exception:  # the tab may have gone away
+            log.debug("could not tell client %s", client.client_id, exc_info=True)
+
+    def _tell_everyone(self) -> None:
+        for client in self.server.get_clients().values():
+            self._tell(client)
+
     def _on_connect(self, client: viser.ClientHandle) -> None:
         client.gui.configure_theme(show_share_button=False, control_width="medium")
         client.scene.configure_environment_map(None)
+        try:
+            self.learners.identify(client)  # (a pool thread: it may wait for the browser's answer)
+        except Exception:
+            log.exception("could not find the learner of client %s", client.client_id)
+        self._tell(client)
         try:
             self.open(client, self.start, **self.start_params)
         except Exception as exc:
@@ -84,6 +118,8 @@ class App:
             self.pages.pop(client.client_id, None)
             self._nav.pop(client.client_id, None)
             self._opening.pop(client.client_id, None)
+            self._told.pop(client.client_id, None)
+        self.learners.drop(client.client_id)
 
     def page(self, client: viser.ClientHandle | int) -> Page | None:
         """The page open in a tab."""
@@ -139,29 +175,4 @@ class App:
 
     def stop(self) -> None:
         self.server.stop()
-
-
-@register_page
-class HomePage(Page):
-    """The start screen: a button for every page registered with menu=True."""
-
-    key = "home"
-    title = "screwlab"
-
-    def __init__(self, client, app=None, **params):
-        super().__init__(client, app, **params)
-        entries = sorted((c for c in PAGES.values() if c.menu), key=lambda c: (c.order, c.title))
-        with self.panel:
-            self.gui.add_markdown(
-                "**screwlab**: screw theory you can see and move. Twists V = (ω, v), wrenches F = (m, f)."
-            )
-            self.buttons = {}
-            for cls in entries:
-                b = self.gui.add_button(cls.title, hint=cls.description or None)
-                b.on_click(self.guard(lambda _, k=cls.key: self._go(k)))
-                self.buttons[cls.key] = b
-
-    def _go(self, key: str) -> None:
-        if self.app is None:
-            raise RuntimeError("no app to open pages with")
-        self.app.open(self.client, key)
+        self.records.close()

@@ -1,7 +1,10 @@
 """A browser stand-in for headless tests and benchmarks: a raw websocket client that viser counts as a tab.
 
 It speaks viser's subprotocol (`viser-v<version>`), sends the ViewerCameraMessage a real browser sends
-first (viser only then calls on_client_connect), and reads (and counts) whatever the server sends.
+first (viser only then calls on_client_connect), reads (and counts) whatever the server sends, keeps the
+GUI it was sent (`gui`, `find`) and the notifications, and answers localStorage requests from `storage`
+(a dict shared by the FakeBrowsers that stand for tabs of one browser; None for a browser whose storage
+is blocked).
 """
 
 from __future__ import annotations
@@ -21,6 +24,7 @@ from pathlib import Path
 import msgspec
 import viser
 import websockets
+import zstandard
 from websockets.asyncio.client import connect
 
 from . import viser_adapter
@@ -41,11 +45,35 @@ CAMERA = {
 }
 
 
+def decode_frame(frame: bytes) -> tuple[dict, list[memoryview]]:
+    """One server frame -> (its msgpack payload, its binary buffers).
+
+    A frame is [8 B msgpack size][8 B compressed size][zstd msgpack][binary buffers, 8-byte aligned]."""
+    inner_len = int.from_bytes(frame[:8], "little")
+    comp_len = int.from_bytes(frame[8:16], "little")
+    payload = msgspec.msgpack.decode(
+        zstandard.ZstdDecompressor().decompress(frame[16 : 16 + comp_len], max_output_size=inner_len)
+    )
+    buffers, offset, view = [], 16 + comp_len, memoryview(frame)
+    for n in payload["binaryBufferLengths"]:
+        offset += (8 - offset % 8) % 8
+        buffers.append(view[offset : offset + n])
+        offset += n
+    return payload, buffers
+
+
+_NO_STORAGE = "The operation is insecure."  # what a browser with blocked storage answers
+
+
 class FakeBrowser:
     """One websocket connection to a viser server on 127.0.0.1:port, run on its own thread."""
 
-    def __init__(self, port: int, host: str = "127.0.0.1", timeout: float = 10.0):
+    def __init__(self, port: int, host: str = "127.0.0.1", timeout: float = 10.0, storage: dict[str, str] | None = ...):
         self.url = f"ws://{host}:{port}"
+        self.storage: dict[str, str] | None = {} if storage is ... else storage
+        self.gui: dict[str, dict] = {}  # uuid -> {"type", "label", "value", "props"}
+        self.notifications: list[dict] = []
+        self._gui_lock = threading.Lock()
         self.bytes_received = 0
         self.messages_received = 0
         self._loop = asyncio.new_event_loop()
@@ -78,8 +106,60 @@ class FakeBrowser:
             async for raw in self._ws:
                 self.bytes_received += len(raw)
                 self.messages_received += 1
+                for m in decode_frame(raw)[0]["messages"]:
+                    await self._apply(m)
         except websockets.exceptions.ConnectionClosed:
             pass
+
+    async def _apply(self, m: dict) -> None:
+        t = m["type"]
+        if t == "LocalStorageGetItemRequestMessage":
+            value, error = (None, _NO_STORAGE) if self.storage is None else (self.storage.get(m["key"]), None)
+            reply = {"type": "LocalStorageGetItemResponseMessage", "value": value, "error": error}
+            await self._ws.send(msgspec.msgpack.encode({**reply, "request_uuid": m["request_uuid"]}))
+        elif t == "LocalStorageSetItemMessage" and self.storage is not None:
+            self.storage[m["key"]] = m["value"]
+        elif t == "LocalStorageRemoveItemMessage" and self.storage is not None:
+            self.storage.pop(m["key"], None)
+        elif t == "NotificationShowMessage":
+            self.notifications.append(dict(m["props"]))
+        with self._gui_lock:
+            if t.startswith("Gui") and "props" in m and "uuid" in m:
+                props = dict(m["props"])
+                self.gui[m["uuid"]] = {
+                    "type": t,
+                    "label": props.get("label") or "",
+                    "value": m.get("value"),
+                    "props": props,
+                }
+            elif t == "GuiUpdateMessage" and m["uuid"] in self.gui:
+                entry = self.gui[m["uuid"]]
+                for k, v in m["updates"].items():
+                    if k == "value":
+                        entry["value"] = v
+                    else:
+                        entry["props"][k] = v
+                        if k == "label":
+                            entry["label"] = v
+            elif t == "GuiRemoveMessage":
+                self.gui.pop(m["uuid"], None)
+
+    def find(self, kind: str, label: str = "", exact: bool = False) -> list[dict]:
+        """The GUI elements of a kind ("button", "text", "markdown", "folder", ...) whose label contains (or,
+        exact, is) `label`, in panel order; each a dict with "uuid", "label", "value", "props"."""
+        want = f"Gui{kind.capitalize()}Message"
+        with self._gui_lock:
+            items = [{"uuid": u, **e} for u, e in self.gui.items() if e["type"] == want]
+        items = [e for e in items if (e["label"] == label if exact else label in e["label"])]
+        return sorted(items, key=lambda e: e["props"].get("order", 0))
+
+    def markdown(self) -> list[str]:
+        """The content of every markdown element shown, in panel order."""
+        return [e["props"].get("_markdown", "") for e in self.find("markdown")]
+
+    def set_value(self, uuid: str, value) -> None:
+        """Change a GUI input (or click a button with value=True), by uuid, as the browser's panel would."""
+        self.send({"type": "GuiUpdateMessage", "uuid": uuid, "updates": {"value": value}})
 
     def send(self, message: dict) -> None:
         """Send one message (a dict with "type") as the browser would."""
@@ -97,10 +177,13 @@ class FakeBrowser:
         self._thread.join(5)
 
 
-def open_tab(server: viser.ViserServer, timeout: float = 10.0) -> tuple[FakeBrowser, viser.ClientHandle]:
-    """Connect a FakeBrowser and return it with the server's ClientHandle for it (after on_client_connect)."""
+def open_tab(
+    server: viser.ViserServer, timeout: float = 10.0, storage: dict[str, str] | None = ...
+) -> tuple[FakeBrowser, viser.ClientHandle]:
+    """Connect a FakeBrowser (with `storage`, see FakeBrowser) and return it with the server's ClientHandle for
+    it (after on_client_connect)."""
     before = set(server.get_clients())
-    browser = FakeBrowser(server.get_port())
+    browser = FakeBrowser(server.get_port(), storage=storage)
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:
         new = set(server.get_clients()) - before

@@ -28,9 +28,8 @@ from pathlib import Path
 import msgspec
 import numpy as np
 import viser
-import zstandard
 
-from screwlab.testing import serving
+from screwlab.testing import decode_frame, serving
 
 UPDATES = 150
 WARMUP = 10
@@ -42,21 +41,6 @@ TARGETS = {"median_ms": 5.0, "p95_ms": 15.0, "kb": 40.0}
 FIELD_WORDS = ("field",)
 GENERIC_POSE = (-0.6, 1.1, -0.5, 0.8, 0.3)  # joints 2.. for the second sweep (the UR5 at θ = 0 is singular)
 RATE_WORDS = ("rate", "θ̇", "dot", "speed", "velocity")
-
-
-def decode_frame(frame: bytes) -> tuple[dict, list[memoryview]]:
-    """One server frame -> (its msgpack payload, its binary buffers)."""
-    inner_len = int.from_bytes(frame[:8], "little")
-    comp_len = int.from_bytes(frame[8:16], "little")
-    payload = msgspec.msgpack.decode(
-        zstandard.ZstdDecompressor().decompress(frame[16 : 16 + comp_len], max_output_size=inner_len)
-    )
-    buffers, offset, view = [], 16 + comp_len, memoryview(frame)
-    for n in payload["binaryBufferLengths"]:
-        offset += (8 - offset % 8) % 8
-        buffers.append(view[offset : offset + n])
-        offset += n
-    return payload, buffers
 
 
 CAMERA = {
@@ -157,6 +141,10 @@ class Client:
             received = time.perf_counter()
             payload, buffers = decode_frame(frame)
             self.tab.apply(payload, buffers)
+            for m in payload["messages"]:  # a browser without a stored learner key: it answers "none"
+                if m["type"] == "LocalStorageGetItemRequestMessage":
+                    reply = {"type": "LocalStorageGetItemResponseMessage", "value": None, "error": None}
+                    await self.send({**reply, "request_uuid": m["request_uuid"]})
             frames.append((received, len(frame), float(payload["timestampSec"])))
         return frames
 

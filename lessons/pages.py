@@ -9,6 +9,7 @@ import html
 
 import numpy as np
 
+from screwlab.learners import markdown_text
 from screwlab.page import Page, register_page
 
 from . import catalog, mathtext, progress
@@ -23,7 +24,7 @@ def _safe(markdown_with_latex: str) -> str:
 
 @register_page
 class LessonMenuPage(Page):
-    """The table of contents: one button per lesson, with this tab's progress."""
+    """The table of contents: one button per lesson, with the learner's progress in it (k of n solved, which)."""
 
     key = "lessons"
     title = "Lessons"
@@ -33,8 +34,9 @@ class LessonMenuPage(Page):
 
     def __init__(self, client, app=None, **params):
         super().__init__(client, app, **params)
-        self.progress = progress.for_tab(client, app.server if app is not None else None)
+        self.progress = progress.for_tab(client, app)
         self.buttons: dict[str, object] = {}
+        self.solved_lines: dict[str, object] = {}
         with self.panel:
             self.gui.add_markdown(
                 "**A course in screw theory.** Every lesson has a live scene, controls and exercises whose "
@@ -42,10 +44,13 @@ class LessonMenuPage(Page):
             )
             for cls in catalog.lessons():
                 done, total = self.progress.count(cls.id)
-                mark = " ✓" if total and done == total else ""
+                mark = " ✓" if total and done == total else (f" · {done} of {total} solved" if done else "")
                 b = self.gui.add_button(f"{cls.number}. {cls.title}{mark}", hint=cls.summary or None)
                 self.on(b, lambda _, i=cls.id: self.open_lesson(i))
                 self.buttons[cls.id] = b
+                if done:
+                    which = [f"✓ {i}. {cls.exercises[i - 1].title}" for i in self.progress.which(cls.id)]
+                    self.solved_lines[cls.id] = self.gui.add_markdown(" · ".join(which))
 
     def open_lesson(self, lesson_id: str) -> None:
         if self.app is None:
@@ -56,18 +61,18 @@ class LessonMenuPage(Page):
 class ExerciseView:
     """One exercise in the panel: prompt, answer field, Check, New numbers, Hint, Solution."""
 
-    def __init__(self, page: LessonPage, index: int, exercise: Exercise):
+    def __init__(self, page: LessonPage, index: int, exercise: Exercise, expand: bool = False):
         self.page, self.exercise, self.index = page, exercise, index
         gui = page.gui
-        self.folder = gui.add_folder(self._label(), expand_by_default=index == 0)
+        self.folder = gui.add_folder(self._label(), expand_by_default=expand)
         with self.folder:
             self.prompt = gui.add_markdown("")
             self.answer = gui.add_text("answer", "", hint="a number, (x, y, z) vector or [a b; c d] matrix")
             self.check_button = page.on(gui.add_button("Check"), lambda _: self.check())
             self.feedback = gui.add_markdown("")
             self.new_button = page.on(gui.add_button("New numbers"), lambda _: self.new_numbers())
-            self.hint_button = page.on(gui.add_button("Hint"), lambda _: self.reveal(self.hint))
-            self.solution_button = page.on(gui.add_button("Solution"), lambda _: self.reveal(self.solution))
+            self.hint_button = page.on(gui.add_button("Hint"), lambda _: self.reveal("hint"))
+            self.solution_button = page.on(gui.add_button("Solution"), lambda _: self.reveal("solution"))
             self.hint = gui.add_markdown("", visible=False)
             self.solution = gui.add_markdown("", visible=False)
         self.new_numbers()
@@ -87,16 +92,24 @@ class ExerciseView:
         self.answer.value = ""
 
     def check(self):
-        fb = self.exercise.check(self.answer.value, self.params)
+        """Check the typed answer; record it (committed before the verdict shows) and show the verdict."""
+        typed = self.answer.value
+        fb = self.exercise.check(typed, self.params)
+        lesson, key = self.page.lesson_cls.id, self.exercise.key
+        self.page.progress.visit(lesson, "exercises", key)
+        self.page.progress.check(lesson, key, typed, self.params, fb.correct)
         self.feedback.content = _safe(("**✓** " if fb.correct else "✗ ") + fb.message)
         if fb.correct:
-            self.page.progress.mark(self.page.lesson_cls.id, self.exercise.key)
             self.folder.label = self._label()
             self.page.show_progress()
         return fb
 
-    def reveal(self, which) -> None:
-        which.visible = True
+    def reveal(self, kind: str) -> None:
+        """Show the hint or the solution ('hint' / 'solution'), and record that it was opened."""
+        lesson, key = self.page.lesson_cls.id, self.exercise.key
+        self.page.progress.visit(lesson, "exercises", key)
+        self.page.progress.reveal(lesson, key, kind)
+        (self.hint if kind == "hint" else self.solution).visible = True
 
 
 _open_lessons: dict[int, Lesson] = {}
@@ -119,17 +132,23 @@ def _stop_on_disconnect(server, client_id: int, lesson: Lesson) -> None:
 
 @register_page
 class LessonPage(Page):
-    """One lesson: navigation, progress, the text, the scene's controls and the exercises."""
+    """One lesson: navigation, progress, the text, the scene's controls and the exercises. `exercise` (a key)
+    opens that exercise's folder (the home screen's Continue); the first one's otherwise."""
 
     key = "lesson"
     title = "Lesson"
 
-    def __init__(self, client, app=None, id: str | None = None, seed: int | None = None, **params):
+    def __init__(
+        self, client, app=None, id: str | None = None, seed: int | None = None, exercise: str | None = None, **params
+    ):
         self.lesson_cls: type[Lesson] = catalog.get(id or catalog.lessons()[0].id)
         self.title = f"Lesson {self.lesson_cls.number}: {self.lesson_cls.title}"
         super().__init__(client, app, id=self.lesson_cls.id, **params)
         self.rng = np.random.default_rng(seed)
-        self.progress = progress.for_tab(client, app.server if app is not None else None)
+        self.progress = progress.for_tab(client, app)
+        keys = [e.key for e in self.lesson_cls.exercises]
+        current = keys.index(exercise) if exercise in keys else 0
+        self.progress.visit(self.lesson_cls.id, "exercises" if exercise in keys else "text", exercise)
         self.previous, self.next = catalog.neighbours(self.lesson_cls.id)
         self.lesson: Lesson | None = None
         with self.panel:
@@ -146,10 +165,12 @@ class LessonPage(Page):
                 self.text = self.gui.add_markdown(_safe(self.lesson_cls.text))
             with tabs.add_tab("Scene"):
                 self.lesson = self.lesson_cls(
-                    self.scene, self.gui, root=self.name("scene"), guard=self.guard, animate=True
+                    self.scene, self.gui, root=self.name("scene"), guard=self._scene_guard, animate=True
                 )
             with tabs.add_tab("Exercises"):
-                self.exercises = [ExerciseView(self, i, e) for i, e in enumerate(self.lesson_cls.exercises)]
+                self.exercises = [
+                    ExerciseView(self, i, e, expand=i == current) for i, e in enumerate(self.lesson_cls.exercises)
+                ]
         self.show_progress()
         if app is not None and self.lesson.duration > 0:
             _stop_on_disconnect(app.server, client.client_id, self.lesson)
@@ -159,10 +180,23 @@ class LessonPage(Page):
         except Exception:  # a test stand-in for a tab may have no camera
             pass
 
+    def _scene_guard(self, fn):
+        """The page's guard for the lesson's controls; a move made in the browser puts the learner at the scene."""
+
+        def moved(*args):
+            if args and getattr(args[0], "client", None) is not None:
+                self.progress.visit(self.lesson_cls.id, "scene")
+            return fn(*args)
+
+        return self.guard(moved)
+
     def show_progress(self) -> None:
         n = len(catalog.lessons())
         i = [c.id for c in catalog.lessons()].index(self.lesson_cls.id) + 1
-        self.progress_md.content = html.escape(f"Lesson {i} of {n} · {self.progress.summary(self.lesson_cls.id)}")
+        who = self.progress.learner.name
+        self.progress_md.content = html.escape(f"Lesson {i} of {n} · {self.progress.summary(self.lesson_cls.id)}") + (
+            f" · {markdown_text(who)}" if who else ""
+        )
 
     def go(self, key: str, **params) -> None:
         if self.app is None:

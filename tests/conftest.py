@@ -9,6 +9,7 @@ from __future__ import annotations
 import contextlib
 import io
 import os
+import tempfile
 
 import numpy as np
 import pytest
@@ -29,6 +30,8 @@ settings.load_profile("ci" if os.environ.get("CI") else "screwlab")
 def pytest_configure(config):
     # the marker is also declared here so the suite runs the same from a copy outside the checkout
     config.addinivalue_line("markers", "browser: drives headless Chromium against the app (slow)")
+    # the app started as a subprocess keeps its learner records here, never in the user's data directory
+    os.environ["SCREWLAB_DATA_DIR"] = tempfile.mkdtemp(prefix="screwlab-test-records-")
 
 
 def pytest_report_header(config):

@@ -1,3 +1,3 @@
 """The app's own pages (importing this registers them)."""
 
-from . import playground, robot, wrench  # noqa: F401
+from . import home, playground, robot, wrench  # noqa: F401
