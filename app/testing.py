@@ -207,8 +207,10 @@ def wait_for(predicate, timeout: float = 10.0, interval: float = 0.01):
 
 # -- the app as a subprocess, as a user starts it (the browser test and the app benchmark) --------------------
 def app_command(*args: str) -> list[str]:
-    """`screwlab ARGS` as a user types it, or `python3 -m app.cli ARGS` when the console script is absent."""
-    exe = shutil.which("screwlab")
+    """`screwlab ARGS` as a user types it: the console script installed beside this Python (a `screwlab`
+    elsewhere on PATH may be another installation), or `python -m screwlab.cli ARGS` when there is none."""
+    beside = Path(sys.executable).parent / "screwlab"
+    exe = str(beside) if beside.exists() else shutil.which("screwlab")
     return [exe, *args] if exe else [sys.executable, "-m", "screwlab.cli", *args]
 
 

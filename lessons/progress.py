@@ -97,9 +97,10 @@ def resume(app, learner: Learner) -> Resume | None:
             cls = None
     if cls is None:
         first = catalog.lessons()[0]
+        n = len(catalog.lessons())
         return Resume(
-            f"Start: lesson {first.number}, {first.title}",
-            f"The course: {len(catalog.lessons())} lessons with live scenes and checked exercises.",
+            f"Start: lesson {first.number}",
+            f"**{first.title}**: the first of {n} lessons with live scenes and checked exercises.",
             "lesson",
             {"id": first.id},
         )
@@ -113,8 +114,8 @@ def resume(app, learner: Learner) -> Resume | None:
     elif place.params.get("section") in SECTIONS:
         where = f" · you were on the {place.params['section']}"
     k, n = progress.count()
-    detail = f"{solved_text(progress, cls.id)} in this lesson, {k} of {n} in the course{where}."
-    return Resume(f"Continue: lesson {cls.number}, {cls.title}", detail, "lesson", params, place.at)
+    detail = f"**{cls.title}**: {solved_text(progress, cls.id)} in this lesson, {k} of {n} in the course{where}."
+    return Resume(f"Continue: lesson {cls.number}", detail, "lesson", params, place.at)
 
 
 # -- `screwlab progress` -----------------------------------------------------------------------------------------

@@ -22,10 +22,10 @@ from ..records import RecordsError
 
 log = logging.getLogger("screwlab")
 
-SCREW_POINT = (-1.1, 0.0, 0.0)  # the still scene's screw axis: vertical through this point, pitch 0.1 m/rad
+SCREW_POINT = (-0.9, 0.0, 0.0)  # the still scene's screw axis: vertical through this point, pitch 0.1 m/rad
 SCREW_PITCH = 0.1
-UR5_AT = (0.35, 0.0, 0.0)
-UR5_THETA = (0.5, -0.9, 1.4, -0.5, 1.1, 0.0)
+UR5_AT = (0.3, 0.0, 0.0)
+UR5_THETA = (0.5, -1.0, 0.7, -1.2, -1.6, 0.0)
 
 
 @functools.cache
@@ -80,15 +80,16 @@ class HomePage(Page):
         self.build_scene()
 
     def camera(self):
-        return (-0.2, -3.3, 1.5), (-0.35, 0.0, 0.35)
+        return (-0.05, -2.3, 1.15), (-0.15, 0.0, 0.35)
 
     # -- the still scene -------------------------------------------------------------------------------
     def build_scene(self) -> None:
         V = sc.twist_from_screw(SCREW_POINT, (0.0, 0.0, 1.0), SCREW_PITCH, 1.0)
         centre = np.add(SCREW_POINT, (0.0, 0.0, 0.4))
+        self.scene.add_grid(self.name("grid"), width=4.0, height=3.0, cell_size=0.25, section_size=1.0)
         self.axis = ScrewAxisView(self.scene, self.name("axis"), length=1.6, arrow_length=0.3, name="twist V")
         self.axis.update(sc.screw_axis(V), anchor=centre)
-        self.field = VelocityFieldView(self.scene, self.name("field"), extent=0.4, density=5)
+        self.field = VelocityFieldView(self.scene, self.name("field"), extent=0.35, density=5)
         self.field.update(V, near=centre)
         self.chain = ChainView(self.scene, self.name("ur5"), _ur5())
         self.chain.root.position = UR5_AT
