@@ -131,6 +131,16 @@ def data_dir(explicit: str | os.PathLike | None = None) -> Path:
     return Path(platformdirs.user_data_dir("screwlab", appauthor=False))
 
 
+def _text(value) -> str:
+    """str(value) as SQLite can store it (a lone surrogate, which UTF-8 cannot hold, becomes U+FFFD)."""
+    text = str(value)
+    try:
+        text.encode("utf-8")
+    except UnicodeEncodeError:
+        text = text.encode("utf-8", "surrogatepass").decode("utf-8", "replace")
+    return text
+
+
 def name_key(name: str) -> str:
     """The form two names are compared in: NFKC, case-folded ('Ada' and 'ADA' are one learner)."""
     return unicodedata.normalize("NFKC", name).casefold()
@@ -138,7 +148,7 @@ def name_key(name: str) -> str:
 
 def clean_name(text: str) -> str:
     """A learner name as typed, without surrounding white space; RecordsError if empty or too long."""
-    name = str(text).strip()
+    name = _text(text).strip()
     if not name:
         raise RecordsError("type a name")
     if len(name) > NAME_MAX:
@@ -274,9 +284,9 @@ def _damaged(exc: BaseException) -> bool:
 
 
 def _why(exc: BaseException) -> str:
-    if isinstance(exc, OSError):
-        return exc.strerror or str(exc)
-    return str(exc) or type(exc).__name__
+    """The first line of what went wrong."""
+    text = (exc.strerror or str(exc)) if isinstance(exc, OSError) else str(exc)
+    return (text or type(exc).__name__).splitlines()[0]
 
 
 @dataclass
@@ -352,17 +362,21 @@ class Records:
                 raise
             return self._to_memory(f"cannot write {self.path} ({_why(exc)})")
 
-    def _open_file(self) -> sqlite3.Connection:
-        db = self._connect(self.path)
+    def _open_file(self, busy_s: float | None = None, check: bool = True) -> sqlite3.Connection:
+        """The file, checked (quick_check), in WAL mode and migrated (after a copy of an older version). A file
+        of a newer version (NewerSchema) or a damaged one is not changed."""
+        db = self._connect(self.path, busy_s=busy_s)
         try:
-            db.execute("PRAGMA journal_mode = WAL").fetchone()
-            db.execute("PRAGMA synchronous = NORMAL")
-            check = db.execute("PRAGMA quick_check").fetchone()[0]
-            if check != "ok":
-                exc = sqlite3.DatabaseError(f"quick_check: {check}")
+            version = db.execute("PRAGMA user_version").fetchone()[0]
+            if version > SCHEMA_VERSION:
+                raise NewerSchema(f"schema version {version} is newer than this screwlab's ({SCHEMA_VERSION})")
+            result = db.execute("PRAGMA quick_check").fetchone()[0] if check else "ok"
+            if result != "ok":
+                exc = sqlite3.DatabaseError(f"quick_check: {result}")
                 exc.sqlite_errorname = "SQLITE_CORRUPT"
                 raise exc
-            version = db.execute("PRAGMA user_version").fetchone()[0]
+            db.execute("PRAGMA journal_mode = WAL").fetchone()
+            db.execute("PRAGMA synchronous = NORMAL")
             if 0 < version < SCHEMA_VERSION:
                 backup = self.path.with_name(f"{self.path.name}.v{version}-backup")
                 if not backup.exists():
@@ -440,13 +454,10 @@ class Records:
         self._retry_at = time.monotonic() + RETRY_S
         try:
             self.path.parent.mkdir(parents=True, exist_ok=True)
-            db = self._connect(self.path, busy_s=busy_s)
-        except (OSError, sqlite3.Error):
+            db = self._open_file(busy_s=busy_s, check=False)
+        except (OSError, sqlite3.Error, NewerSchema):
             return False
         try:
-            db.execute("PRAGMA journal_mode = WAL").fetchone()
-            db.execute("PRAGMA synchronous = NORMAL")
-            migrate(db)
             db.execute("BEGIN IMMEDIATE")
             skipped = 0
             for writes in self._journal:
@@ -460,7 +471,7 @@ class Records:
                     db.execute("RELEASE op")
                     skipped += 1
             db.execute("COMMIT")
-        except (sqlite3.Error, NewerSchema):
+        except sqlite3.Error:
             if db.in_transaction:
                 db.execute("ROLLBACK")
             db.close()
@@ -470,7 +481,7 @@ class Records:
         self._db.close()
         self._db, self.in_memory, self.notice = db, False, None
         extra = f" ({skipped} could not be written: they clash with records made meanwhile)" if skipped else ""
-        self._print(f"written to {self.path} again: {n} changes kept in memory{extra}")
+        self._print(f"written to {self.path} again, with the {n} change{'s' * (n != 1)} kept in memory{extra}")
         return True
 
     def _run(self, fn: Callable[[_Tx], Any], write: bool = True) -> Any:
@@ -520,7 +531,8 @@ class Records:
         """Write what is kept in memory (if the file takes it) and close."""
         with self._lock:
             if self._journal and not self.flush(busy_s=5.0):
-                self._print(f"{self.pending} changes could not be written to {self.path}")
+                n = self.pending
+                self._print(f"{n} change{'s' * (n != 1)} could not be written to {self.path}: they are lost")
             self._db.close()
 
     # -- learners -------------------------------------------------------------------------------------------
@@ -658,7 +670,7 @@ class Records:
         self, learner: Learner, lesson: str, exercise: str, answer: str, params: dict, correct: bool
     ) -> None:
         """One checked answer (committed before this returns); a correct one also marks the exercise solved."""
-        text, numbers, now = str(answer)[:ANSWER_MAX], _json(params), time.time()
+        text, numbers, now = _text(answer)[:ANSWER_MAX], _json(params), time.time()
 
         def run(tx: _Tx) -> None:
             tx.write(
