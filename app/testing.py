@@ -68,10 +68,18 @@ _NO_STORAGE = "The operation is insecure."  # what a browser with blocked storag
 class FakeBrowser:
     """One websocket connection to a viser server on 127.0.0.1:port, run on its own thread."""
 
-    def __init__(self, port: int, host: str = "127.0.0.1", timeout: float = 10.0, storage: dict[str, str] | None = ...):
+    def __init__(
+        self,
+        port: int,
+        host: str = "127.0.0.1",
+        timeout: float = 10.0,
+        storage: dict[str, str] | None = ...,
+        answer_storage: bool = True,
+    ):
         self.url = f"ws://{host}:{port}"
         self.storage: dict[str, str] | None = {} if storage is ... else storage
-        self.gui: dict[str, dict] = {}  # uuid -> {"type", "label", "value", "props"}
+        self.answer_storage = answer_storage  # False: a browser that never answers a localStorage request
+        self.gui: dict[str, dict] = {}  # uuid -> {"type", "label", "value", "container", "props"}
         self.notifications: list[dict] = []
         self._gui_lock = threading.Lock()
         self.bytes_received = 0
@@ -113,7 +121,7 @@ class FakeBrowser:
 
     async def _apply(self, m: dict) -> None:
         t = m["type"]
-        if t == "LocalStorageGetItemRequestMessage":
+        if t == "LocalStorageGetItemRequestMessage" and self.answer_storage:
             value, error = (None, _NO_STORAGE) if self.storage is None else (self.storage.get(m["key"]), None)
             reply = {"type": "LocalStorageGetItemResponseMessage", "value": value, "error": error}
             await self._ws.send(msgspec.msgpack.encode({**reply, "request_uuid": m["request_uuid"]}))
@@ -130,6 +138,7 @@ class FakeBrowser:
                     "type": t,
                     "label": props.get("label") or "",
                     "value": m.get("value"),
+                    "container": m.get("container_uuid"),
                     "props": props,
                 }
             elif t == "GuiUpdateMessage" and m["uuid"] in self.gui:
@@ -144,18 +153,29 @@ class FakeBrowser:
             elif t == "GuiRemoveMessage":
                 self.gui.pop(m["uuid"], None)
 
-    def find(self, kind: str, label: str = "", exact: bool = False) -> list[dict]:
+    def find(self, kind: str, label: str = "", exact: bool = False, inside: str | None = None) -> list[dict]:
         """The GUI elements of a kind ("button", "text", "markdown", "folder", ...) whose label contains (or,
-        exact, is) `label`, in panel order; each a dict with "uuid", "label", "value", "props"."""
+        exact, is) `label`, in panel order, optionally only those inside the container of uuid `inside` (at
+        any depth); each a dict with "uuid", "label", "value", "container", "props"."""
         want = f"Gui{kind.capitalize()}Message"
         with self._gui_lock:
-            items = [{"uuid": u, **e} for u, e in self.gui.items() if e["type"] == want]
+            gui = dict(self.gui)
+
+        def within(e) -> bool:
+            c = e["container"]
+            while c is not None and c != inside:
+                c = gui[c]["container"] if c in gui else None
+            return c == inside
+
+        items = [{"uuid": u, **e} for u, e in gui.items() if e["type"] == want]
         items = [e for e in items if (e["label"] == label if exact else label in e["label"])]
+        if inside is not None:
+            items = [e for e in items if within(e)]
         return sorted(items, key=lambda e: e["props"].get("order", 0))
 
-    def markdown(self) -> list[str]:
-        """The content of every markdown element shown, in panel order."""
-        return [e["props"].get("_markdown", "") for e in self.find("markdown")]
+    def markdown(self, inside: str | None = None) -> list[str]:
+        """The content of every markdown element shown (inside a container), in panel order."""
+        return [e["props"].get("_markdown", "") for e in self.find("markdown", inside=inside)]
 
     def set_value(self, uuid: str, value) -> None:
         """Change a GUI input (or click a button with value=True), by uuid, as the browser's panel would."""
@@ -178,12 +198,12 @@ class FakeBrowser:
 
 
 def open_tab(
-    server: viser.ViserServer, timeout: float = 10.0, storage: dict[str, str] | None = ...
+    server: viser.ViserServer, timeout: float = 10.0, storage: dict[str, str] | None = ..., **browser_options
 ) -> tuple[FakeBrowser, viser.ClientHandle]:
-    """Connect a FakeBrowser (with `storage`, see FakeBrowser) and return it with the server's ClientHandle for
-    it (after on_client_connect)."""
+    """Connect a FakeBrowser (with `storage` and other options, see FakeBrowser) and return it with the
+    server's ClientHandle for it (after on_client_connect)."""
     before = set(server.get_clients())
-    browser = FakeBrowser(server.get_port(), storage=storage)
+    browser = FakeBrowser(server.get_port(), storage=storage, **browser_options)
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:
         new = set(server.get_clients()) - before
