@@ -85,14 +85,19 @@ class Learner:
 
 @dataclass(frozen=True)
 class Solve:
-    """A solved exercise: the latest correct answer, the numbers it was solved for, when first solved."""
+    """A solved exercise: the latest correct answer, the numbers it was solved for (JSON, read on demand),
+    when it was first solved and when last."""
 
     lesson: str
     exercise: str
     answer: str
-    params: dict
+    params_json: str
     first_at: float
     at: float
+
+    @property
+    def params(self) -> dict:
+        return json.loads(self.params_json)
 
 
 @dataclass(frozen=True)
@@ -713,7 +718,7 @@ class Records:
         """The learner's solved exercises by (lesson, exercise)."""
         sql = "SELECT lesson, exercise, answer, params, first_at, at FROM solved WHERE learner = ?"
         rows = self._run(lambda tx: tx.all(sql, (learner.id,)), False)
-        return {(r[0], r[1]): Solve(r[0], r[1], r[2], json.loads(r[3]), r[4], r[5]) for r in rows}
+        return {(r[0], r[1]): Solve(*r) for r in rows}
 
     def answers(self, learner: Learner) -> list[tuple[str, str, str, bool, float]]:
         """Every checked answer of a learner: (lesson, exercise, answer, correct, at), oldest first."""

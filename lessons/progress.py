@@ -27,7 +27,7 @@ class Progress:
     def __init__(self, records: Records, learner: Learner):
         self.records = records
         self.learner = learner
-        self.solved = {k: s.params for k, s in records.solved(learner).items()}
+        self.solved: set[tuple[str, str]] = set(records.solved(learner))
         self._place: dict | None = None
 
     def is_solved(self, lesson_id: str, key: str) -> bool:
@@ -37,7 +37,7 @@ class Progress:
         """Record one checked answer (and the exercise as solved, if it is right)."""
         self.records.record_answer(self.learner, lesson_id, key, answer, params, correct)
         if correct:
-            self.solved[(lesson_id, key)] = params
+            self.solved.add((lesson_id, key))
 
     def reveal(self, lesson_id: str, key: str, kind: str) -> None:
         self.records.record_reveal(self.learner, lesson_id, key, kind)
