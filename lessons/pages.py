@@ -44,13 +44,14 @@ class LessonMenuPage(Page):
             )
             for cls in catalog.lessons():
                 done, total = self.progress.count(cls.id)
-                mark = " ✓" if total and done == total else (f" · {done} of {total} solved" if done else "")
-                b = self.gui.add_button(f"{cls.number}. {cls.title}{mark}", hint=cls.summary or None)
+                mark = "✓ " if total and done == total else ""  # (in front: a long title is cut at the end)
+                b = self.gui.add_button(f"{mark}{cls.number}. {cls.title}", hint=cls.summary or None)
                 self.on(b, lambda _, i=cls.id: self.open_lesson(i))
                 self.buttons[cls.id] = b
                 if done:
                     which = [f"✓ {i}. {cls.exercises[i - 1].title}" for i in self.progress.which(cls.id)]
-                    self.solved_lines[cls.id] = self.gui.add_markdown(" · ".join(which))
+                    line = f"{done} of {total} solved: " + " · ".join(which)
+                    self.solved_lines[cls.id] = self.gui.add_markdown(line)
 
     def open_lesson(self, lesson_id: str) -> None:
         if self.app is None:

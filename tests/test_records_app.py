@@ -64,6 +64,11 @@ def solve(browser, view, right: bool = True, text: str | None = None):
     return wait_for(lambda: view.feedback.content)
 
 
+def again_views(app, client, lesson_id):
+    """The exercise views of a lesson opened again in the tab (to solve the rest)."""
+    return open_page(app, client, "lesson", id=lesson_id).exercises[1:]
+
+
 def home_texts(browser) -> tuple[list[str], list[str]]:
     """(button labels, markdown contents) of the tab's panel as the browser has them."""
     return [b["label"] for b in browser.find("button")], browser.markdown()
@@ -94,8 +99,8 @@ def test_each_browser_is_its_own_learner_and_sees_only_its_progress(make_app):
     assert labels[0] == "Continue: lesson 3"  # Continue comes first
     assert any("1 of 3 solved (1)" in t and "exercise 2" in t for t in texts)
     menu = open_page(app, ca2, "lessons")
-    assert menu.buttons["pitch"].label.endswith("· 1 of 3 solved")
-    assert menu.solved_lines["pitch"].content == f"✓ 1. {catalog.get('pitch').exercises[0].title}"
+    assert menu.buttons["pitch"].label == "3. " + catalog.get("pitch").title
+    assert menu.solved_lines["pitch"].content == f"1 of 3 solved: ✓ 1. {catalog.get('pitch').exercises[0].title}"
     again = open_page(app, ca2, "lesson", id="pitch")
     assert again.exercises[0].folder.label.endswith("✓") and not again.exercises[1].folder.label.endswith("✓")
     # Ben's home screen: he opened lesson 3 too, and has solved nothing there
@@ -107,6 +112,12 @@ def test_each_browser_is_its_own_learner_and_sees_only_its_progress(make_app):
     bc, _ = app.tab({})
     wait_for(lambda: home_texts(bc)[0])
     assert home_texts(bc)[0][0] == "Start: lesson 1"
+    # all solved: the contents page ticks the lesson
+    for view in again_views(app, ca2, "pitch"):
+        solve(ba2, view)
+    menu = open_page(app, ca2, "lessons")
+    assert menu.buttons["pitch"].label == "✓ 3. " + catalog.get("pitch").title
+    assert menu.solved_lines["pitch"].content.startswith("3 of 3 solved: ✓ 1. ")
 
 
 def test_continue_opens_the_lesson_at_the_exercise_the_learner_was_on(make_app):
@@ -213,9 +224,9 @@ HOSTILE_NAME = "<img src=x onerror=alert(1)>**b**\x1b[2J"
 def test_hostile_names_and_answers_are_shown_as_text(make_app):
     app = make_app()
     b, c = app.tab({})
-    sign_in(b, app, c, HOSTILE_NAME)
-    wait_for(lambda: app.learner(c).name == HOSTILE_NAME)
-    home = app.page(c)
+    old = sign_in(b, app, c, HOSTILE_NAME)
+    home = wait_for(lambda: app.page(c) if app.page(c) is not old else None)
+    assert app.learner(c).name == HOSTILE_NAME
     shown = home.who_text.content
     assert "<img" not in shown and "&lt;img" in shown and "\x1b" not in shown and "\\x1b" in shown
     assert "\\*\\*b\\*\\*" in shown and markdown_text(HOSTILE_NAME) in shown

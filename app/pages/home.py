@@ -15,7 +15,7 @@ import numpy as np
 import screwcore as sc
 
 from ..extensions import RESUMES, Resume
-from ..learners import markdown_text
+from ..learners import markdown_text, printable
 from ..page import PAGES, Page, register_page
 from ..primitives import ChainView, ScrewAxisView, VelocityFieldView
 from ..records import RecordsError
@@ -109,7 +109,9 @@ class HomePage(Page):
     def build_who(self) -> None:
         gui, learner = self.gui, self.learner
         records = self.app.records if self.app is not None else None
-        with gui.add_folder("Who is learning?", expand_by_default=learner is None or learner.name is None):
+        named = learner is not None and learner.name is not None
+        title = f"Learning: {printable(learner.name)}" if named else "Who is learning?"  # (a label is text)
+        with gui.add_folder(title, expand_by_default=not named):
             if learner is None or learner.name is None:
                 now = "Learning now: **this browser** (no name yet). A name lets you continue in another browser"
                 now += " and share this one; a PIN keeps classmates out of your records."
@@ -120,7 +122,7 @@ class HomePage(Page):
             self.pin_field = gui.add_text("PIN (optional)", "", hint="4 to 12 digits; asked for when the name has one")
             self.sign_in_button = self.on(gui.add_button("Learn as this name"), lambda _: self.sign_in())
             self.leave_button = None
-            if learner is not None and learner.name is not None:
+            if named:
                 self.leave_button = self.on(gui.add_button("Someone else is learning"), lambda _: self.leave())
             self.who_feedback = gui.add_markdown("")
             if records is not None:
@@ -141,7 +143,7 @@ class HomePage(Page):
             self.who_feedback.content = f"✗ {markdown_text(str(exc))}"
             return
         self.client.add_notification(
-            title=f"Learning as {learner.name}", body=said, color="green", auto_close_seconds=5.0
+            title=f"Learning as {printable(learner.name)}", body=said, color="green", auto_close_seconds=5.0
         )
         self.app.open(self.client, "home")  # Continue and the panel are this learner's now
 
