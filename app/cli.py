@@ -76,6 +76,14 @@ def open_records(args: argparse.Namespace):
     return Records.in_dir(getattr(args, "data_dir", None))
 
 
+def say_records(records, out) -> None:
+    """One line on where the learner records are kept (a fault has said its own line already)."""
+    if records.path is None:
+        print("screwlab: keeping no records (--no-records)", file=out, flush=True)
+    elif not records.in_memory:
+        print(f"screwlab: learner records in {records.path}", file=out, flush=True)
+
+
 def start(args: argparse.Namespace, start: str = "home", params: dict | None = None, out=None):
     """Start the App and print its URL (and the port actually used, when the asked one was busy)."""
     from .server import App
@@ -87,10 +95,7 @@ def start(args: argparse.Namespace, start: str = "home", params: dict | None = N
     except BaseException:
         records.close()
         raise
-    if records.path is None:
-        print("screwlab: keeping no records (--no-records)", file=out, flush=True)
-    elif not records.in_memory:
-        print(f"screwlab: learner records in {records.path}", file=out, flush=True)
+    say_records(records, out)
     if args.port not in (0, app.port):
         print(f"screwlab: port {args.port} is busy; using port {app.port} instead", file=out, flush=True)
     print(f"screwlab: serving {start} on {app.url}  (Ctrl-C to stop)", file=out, flush=True)
@@ -105,10 +110,14 @@ def serve(args: argparse.Namespace, start_page: str = "home", params: dict | Non
 
     port = workers.worker_port()
     if port is not None:  # this process is a worker of a supervisor
+        records = open_records(args)  # (each worker writes the same file; SQLite keeps them apart)
         try:
             with contextlib.redirect_stdout(io.StringIO()):  # viser's banner: the supervisor prints the URL
-                app = App(host=args.host, port=port, start=start_page, start_params=params, share_port=True)
+                app = App(
+                    host=args.host, port=port, start=start_page, start_params=params, share_port=True, records=records
+                )
         except OSError as exc:
+            records.close()
             print(f"screwlab: worker cannot serve on {args.host}:{port}: {exc}", file=sys.stderr)
             return 1
         if setup is not None:
@@ -124,6 +133,9 @@ def serve(args: argparse.Namespace, start_page: str = "home", params: dict | Non
             if setup is not None:
                 setup(server)
         else:
+            records = open_records(args)  # checked (a damaged file set aside) and migrated once, before the workers
+            say_records(records, sys.stdout)
+            records.close()
             server = workers.Supervisor(args.argv, args.host, args.port, count).start()
     except (OSError, RuntimeError) as exc:
         print(f"screwlab: cannot serve on {args.host}:{args.port}: {exc}", file=sys.stderr)

@@ -1,7 +1,7 @@
 """Progress outlasts the process: `screwlab` as a subprocess, an exercise solved over the websocket by a
 stand-in browser that works the answer out from the prompt it was shown, the process killed with SIGKILL,
-started again on the same data directory: the same browser finds the exercise solved, and the home screen
-offers to continue there."""
+started again on the same data directory (served by two worker processes this time): the same browser finds
+the exercise solved, and the home screen offers to continue there."""
 
 from __future__ import annotations
 
@@ -35,7 +35,8 @@ def port_of(url: str) -> int:
 def test_a_solved_exercise_survives_sigkill_and_home_offers_to_continue(tmp_path):
     data = tmp_path / "data"
     storage: dict[str, str] = {}  # the browser's localStorage, kept across the restart
-    with serving("lesson", "velocity-field", "--data-dir", str(data), timeout=START_S) as (url, proc):
+    # one process (--workers 1), so that the SIGKILL hits the process that wrote the answer
+    with serving("lesson", "velocity-field", "--data-dir", str(data), "--workers", "1", timeout=START_S) as (url, proc):
         b = FakeBrowser(port_of(url), storage=storage)
         try:
             folder = wait_for(lambda: b.find("folder", "Exercise 1:"), timeout=60)[0]
@@ -55,7 +56,7 @@ def test_a_solved_exercise_survives_sigkill_and_home_offers_to_continue(tmp_path
     with sqlite3.connect(data / FILE_NAME) as db:
         assert db.execute("SELECT count(*) FROM answers WHERE correct").fetchone()[0] == 1
 
-    with serving("--data-dir", str(data), timeout=START_S) as (url, _):
+    with serving("--data-dir", str(data), "--workers", "2", timeout=START_S) as (url, _):  # worker processes now
         b = FakeBrowser(port_of(url), storage=storage)
         try:
             first = wait_for(lambda: b.find("button"), timeout=60)[0]
