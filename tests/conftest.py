@@ -78,6 +78,35 @@ def server():
 
 
 @pytest.fixture
+def make_app():
+    """make_app(start="home", records=None, **start_params): a real App on a free port (stopped after the test);
+    its app.tab(storage=..., **browser options) connects a stand-in browser (screwlab.testing.open_tab) and
+    returns (browser, ClientHandle) once the tab's page is built."""
+    apps, browsers = [], []
+
+    def make(start="home", records=None, **params):
+        with contextlib.redirect_stdout(io.StringIO()):
+            a = App(port=0, start=start, start_params=params, records=records)
+        apps.append(a)
+
+        def tab(storage=..., **options):
+            b, c = open_tab(a.server, storage=storage, **options)
+            browsers.append(b)
+            wait_for(lambda: a.page(c))
+            return b, c
+
+        a.tab = tab
+        return a
+
+    yield make
+    for b in browsers:
+        b.close()
+    for a in apps:
+        with contextlib.redirect_stdout(io.StringIO()):
+            a.stop()
+
+
+@pytest.fixture
 def app():
     """A real App (ViserServer on a free port) opening the home screen."""
     a = App(port=0, start="home")

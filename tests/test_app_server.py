@@ -17,37 +17,12 @@ import pytest
 import screwcore as sc
 from screwlab import cli, viser_adapter
 from screwlab.page import PAGES, Page, register_page
-from screwlab.server import App
-from screwlab.testing import open_tab, wait_for
+from screwlab.testing import wait_for
 from tests.conftest import UR5_M, UR5_S
 from tests.scene_util import world_pose
 from tests.test_app_scene import snapshot
 
 ROOT = Path(__file__).resolve().parents[1]
-
-
-@pytest.fixture
-def make_app():
-    apps, browsers = [], []
-
-    def make(start="home", **params):
-        a = App(port=0, start=start, start_params=params)
-        apps.append(a)
-
-        def tab():
-            b, c = open_tab(a.server)
-            browsers.append(b)
-            wait_for(lambda: a.page(c))
-            return b, c
-
-        a.tab = tab
-        return a
-
-    yield make
-    for b in browsers:
-        b.close()
-    for a in apps:
-        a.stop()
 
 
 def test_binds_localhost_by_default_and_serves_the_home_screen(make_app):

@@ -5,7 +5,6 @@ as text, and a records fault told once to each tab."""
 
 from __future__ import annotations
 
-import contextlib
 import io
 import sqlite3
 import time
@@ -17,36 +16,17 @@ from screwlab.learners import STORAGE_KEY, markdown_text, printable
 from screwlab.lessons import catalog
 from screwlab.lessons.latexfmt import typed
 from screwlab.records import FILE_NAME, Records
-from screwlab.server import App
-from screwlab.testing import FakeBrowser, open_tab, wait_for
+from screwlab.testing import FakeBrowser, wait_for
 
 
 @pytest.fixture
-def make_app(tmp_path):
-    apps, browsers = [], []
+def file_app(make_app, tmp_path):
+    """make_app with learner records in a file of its own (or the given Records)."""
 
     def make(records: Records | None = None):
-        if records is None:
-            records = Records(tmp_path / FILE_NAME, out=io.StringIO())
-        with contextlib.redirect_stdout(io.StringIO()):
-            a = App(port=0, records=records)
-        apps.append(a)
+        return make_app(records=records or Records(tmp_path / FILE_NAME, out=io.StringIO()))
 
-        def tab(storage=..., **kw):
-            b, c = open_tab(a.server, storage=storage, **kw)
-            browsers.append(b)
-            wait_for(lambda: a.page(c))
-            return b, c
-
-        a.tab = tab
-        return a
-
-    yield make
-    for b in browsers:
-        b.close()
-    for a in apps:
-        with contextlib.redirect_stdout(io.StringIO()):
-            a.stop()
+    return make
 
 
 def open_page(app, client, key, **params):
@@ -74,8 +54,8 @@ def home_texts(browser) -> tuple[list[str], list[str]]:
     return [b["label"] for b in browser.find("button")], browser.markdown()
 
 
-def test_each_browser_is_its_own_learner_and_sees_only_its_progress(make_app):
-    app = make_app()
+def test_each_browser_is_its_own_learner_and_sees_only_its_progress(file_app):
+    app = file_app()
     ada_storage, ben_storage = {}, {}
     ba, ca = app.tab(ada_storage)
     bb, cb = app.tab(ben_storage)
@@ -120,8 +100,8 @@ def test_each_browser_is_its_own_learner_and_sees_only_its_progress(make_app):
     assert menu.solved_lines["pitch"].content.startswith("3 of 3 solved: ✓ 1. ")
 
 
-def test_continue_opens_the_lesson_at_the_exercise_the_learner_was_on(make_app):
-    app = make_app()
+def test_continue_opens_the_lesson_at_the_exercise_the_learner_was_on(file_app):
+    app = file_app()
     storage = {}
     b, c = app.tab(storage)
     page = open_page(app, c, "lesson", id="twists")
@@ -141,8 +121,8 @@ def test_continue_opens_the_lesson_at_the_exercise_the_learner_was_on(make_app):
     assert (work.lesson, work.exercise, work.hints, work.attempts) == ("twists", "axis-point", 1, 0)
 
 
-def test_a_scene_move_in_the_browser_puts_the_learner_at_the_scene(make_app):
-    app = make_app()
+def test_a_scene_move_in_the_browser_puts_the_learner_at_the_scene(file_app):
+    app = file_app()
     b, c = app.tab({})
     page = open_page(app, c, "lesson", id="velocity-field")
     assert app.records.place(app.learner(c)).params == {"id": "velocity-field", "section": "text"}
@@ -153,15 +133,15 @@ def test_a_scene_move_in_the_browser_puts_the_learner_at_the_scene(make_app):
     wait_for(lambda: app.records.place(app.learner(c)).params.get("section") == "scene")
 
 
-def test_a_browser_that_keeps_nothing_is_the_default_learner(make_app):
-    app = make_app()
+def test_a_browser_that_keeps_nothing_is_the_default_learner(file_app):
+    app = file_app()
     _, c1 = app.tab(None)  # localStorage blocked
     _, c2 = app.tab(None)
     assert app.learner(c1).id == app.learner(c2).id == "default"
 
 
-def test_a_browser_that_never_answers_does_not_hold_up_other_tabs(make_app):
-    app = make_app()
+def test_a_browser_that_never_answers_does_not_hold_up_other_tabs(file_app):
+    app = file_app()
     app.learners.timeout = 2.0
     silent = FakeBrowser(app.server.get_port(), answer_storage=False)
     try:
@@ -184,8 +164,8 @@ def sign_in(browser, app, client, name: str, pin: str = ""):
     return home
 
 
-def test_who_is_learning_names_a_learner_and_a_pin_keeps_others_out(make_app):
-    app = make_app()
+def test_who_is_learning_names_a_learner_and_a_pin_keeps_others_out(file_app):
+    app = file_app()
     ada_storage, ben_storage = {}, {}
     ba, ca = app.tab(ada_storage)
     anonymous = app.learner(ca)
@@ -221,8 +201,8 @@ def test_who_is_learning_names_a_learner_and_a_pin_keeps_others_out(make_app):
 HOSTILE_NAME = "<img src=x onerror=alert(1)>**b**\x1b[2J"
 
 
-def test_hostile_names_and_answers_are_shown_as_text(make_app):
-    app = make_app()
+def test_hostile_names_and_answers_are_shown_as_text(file_app):
+    app = file_app()
     b, c = app.tab({})
     old = sign_in(b, app, c, HOSTILE_NAME)
     home = wait_for(lambda: app.page(c) if app.page(c) is not old else None)
@@ -239,10 +219,10 @@ def test_hostile_names_and_answers_are_shown_as_text(make_app):
     assert printable("a\x1bb\u202ec") == "a\\x1bb\\u202ec"
 
 
-def test_a_records_fault_is_told_once_to_each_tab_and_the_app_goes_on(make_app, tmp_path):
+def test_a_records_fault_is_told_once_to_each_tab_and_the_app_goes_on(file_app, tmp_path):
     path = tmp_path / FILE_NAME
     records = Records(path, busy_s=0.1, out=io.StringIO())
-    app = make_app(records)
+    app = file_app(records)
     b1, c1 = app.tab({})
     page = open_page(app, c1, "lesson", id="pitch")
     solve(b1, page.exercises[0])
@@ -269,10 +249,10 @@ def test_a_records_fault_is_told_once_to_each_tab_and_the_app_goes_on(make_app, 
         assert db.execute("SELECT count(*) FROM answers").fetchone()[0] == 3
 
 
-def test_an_unwritable_data_directory_is_told_on_connect(make_app, tmp_path):
+def test_an_unwritable_data_directory_is_told_on_connect(file_app, tmp_path):
     blocker = tmp_path / "file"
     blocker.write_text("")
-    app = make_app(Records(blocker / "d" / FILE_NAME, out=io.StringIO()))
+    app = file_app(Records(blocker / "d" / FILE_NAME, out=io.StringIO()))
     b, c = app.tab({})
     wait_for(lambda: b.notifications)
     time.sleep(0.2)
