@@ -50,7 +50,9 @@ def again_views(app, client, lesson_id):
 
 
 def home_texts(browser) -> tuple[list[str], list[str]]:
-    """(button labels, markdown contents) of the tab's panel as the browser has them."""
+    """(button labels, markdown contents) of the tab's home panel as the browser has it, once all of it has
+    arrived (its last line says where progress is kept)."""
+    wait_for(lambda: any(m.startswith("Progress is") for m in browser.markdown()))
     return [b["label"] for b in browser.find("button")], browser.markdown()
 
 
@@ -74,7 +76,6 @@ def test_each_browser_is_its_own_learner_and_sees_only_its_progress(file_app):
     # Ada in a new tab of her browser (a reload): solved, and the home screen offers to continue there
     ba2, ca2 = app.tab(ada_storage)
     assert app.learner(ca2).id == app.learner(ca).id
-    wait_for(lambda: any("Continue: lesson 3" in label for label in home_texts(ba2)[0]))
     labels, texts = home_texts(ba2)
     assert labels[0] == "Continue: lesson 3"  # Continue comes first
     assert any("1 of 3 solved (1)" in t and "exercise 2" in t for t in texts)
@@ -85,12 +86,10 @@ def test_each_browser_is_its_own_learner_and_sees_only_its_progress(file_app):
     assert again.exercises[0].folder.label.endswith("✓") and not again.exercises[1].folder.label.endswith("✓")
     # Ben's home screen: he opened lesson 3 too, and has solved nothing there
     bb2, _ = app.tab(ben_storage)
-    wait_for(lambda: home_texts(bb2)[0])
     assert home_texts(bb2)[0][0] == "Continue: lesson 3"
     assert any("0 of 3 solved in this lesson, 0 of" in t for t in home_texts(bb2)[1])
     # a browser that never opened a lesson starts at lesson 1
     bc, _ = app.tab({})
-    wait_for(lambda: home_texts(bc)[0])
     assert home_texts(bc)[0][0] == "Start: lesson 1"
     # all solved: the contents page ticks the lesson
     for view in again_views(app, ca2, "pitch"):

@@ -59,13 +59,14 @@ def test_a_solved_exercise_survives_sigkill_and_home_offers_to_continue(tmp_path
     with serving("--data-dir", str(data), "--workers", "2", timeout=START_S) as (url, _):  # worker processes now
         b = FakeBrowser(port_of(url), storage=storage)
         try:
-            first = wait_for(lambda: b.find("button"), timeout=60)[0]
+            # (a page arrives in several frames: wait for all of what is checked)
+            wait_for(lambda: any("1 of 3 solved (1) in this lesson" in m for m in b.markdown()), timeout=60)
+            first = b.find("button")[0]
             assert first["label"] == "Continue: lesson 4"
-            assert any("1 of 3 solved (1) in this lesson" in m for m in b.markdown())
             b.set_value(first["uuid"], True)
-            solved = wait_for(lambda: b.find("folder", "Exercise 1:"), timeout=60)[0]
-            assert solved["label"].endswith("✓")
-            assert not b.find("folder", "Exercise 2:")[0]["label"].endswith("✓")
+            folders = wait_for(lambda: (f := b.find("folder", "Exercise ")) and len(f) == 3 and f, timeout=60)
+            assert folders[0]["label"].endswith("✓") and folders[0]["label"].startswith("Exercise 1:")
+            assert not any(f["label"].endswith("✓") for f in folders[1:])
             assert not [n for n in b.notifications if n.get("color") in ("red", "yellow")]
         finally:
             b.close()
