@@ -1,7 +1,10 @@
 """A browser stand-in for headless tests and benchmarks: a raw websocket client that viser counts as a tab.
 
 It speaks viser's subprotocol (`viser-v<version>`), sends the ViewerCameraMessage a real browser sends
-first (viser only then calls on_client_connect), and reads (and counts) whatever the server sends.
+first (viser only then calls on_client_connect), reads (and counts) whatever the server sends, keeps the
+GUI it was sent (`gui`, `find`) and the notifications, and answers localStorage requests from `storage`
+(a dict shared by the FakeBrowsers that stand for tabs of one browser; None for a browser whose storage
+is blocked).
 """
 
 from __future__ import annotations
@@ -21,6 +24,7 @@ from pathlib import Path
 import msgspec
 import viser
 import websockets
+import zstandard
 from websockets.asyncio.client import connect
 
 from . import viser_adapter
@@ -41,11 +45,43 @@ CAMERA = {
 }
 
 
+def decode_frame(frame: bytes) -> tuple[dict, list[memoryview]]:
+    """One server frame -> (its msgpack payload, its binary buffers).
+
+    A frame is [8 B msgpack size][8 B compressed size][zstd msgpack][binary buffers, 8-byte aligned]."""
+    inner_len = int.from_bytes(frame[:8], "little")
+    comp_len = int.from_bytes(frame[8:16], "little")
+    payload = msgspec.msgpack.decode(
+        zstandard.ZstdDecompressor().decompress(frame[16 : 16 + comp_len], max_output_size=inner_len)
+    )
+    buffers, offset, view = [], 16 + comp_len, memoryview(frame)
+    for n in payload["binaryBufferLengths"]:
+        offset += (8 - offset % 8) % 8
+        buffers.append(view[offset : offset + n])
+        offset += n
+    return payload, buffers
+
+
+_NO_STORAGE = "The operation is insecure."  # what a browser with blocked storage answers
+
+
 class FakeBrowser:
     """One websocket connection to a viser server on 127.0.0.1:port, run on its own thread."""
 
-    def __init__(self, port: int, host: str = "127.0.0.1", timeout: float = 10.0):
+    def __init__(
+        self,
+        port: int,
+        host: str = "127.0.0.1",
+        timeout: float = 10.0,
+        storage: dict[str, str] | None = ...,
+        answer_storage: bool = True,
+    ):
         self.url = f"ws://{host}:{port}"
+        self.storage: dict[str, str] | None = {} if storage is ... else storage
+        self.answer_storage = answer_storage  # False: a browser that never answers a localStorage request
+        self.gui: dict[str, dict] = {}  # uuid -> {"type", "label", "value", "container", "props"}
+        self.notifications: list[dict] = []
+        self._gui_lock = threading.Lock()
         self.bytes_received = 0
         self.messages_received = 0
         self._loop = asyncio.new_event_loop()
@@ -78,8 +114,72 @@ class FakeBrowser:
             async for raw in self._ws:
                 self.bytes_received += len(raw)
                 self.messages_received += 1
+                for m in decode_frame(raw)[0]["messages"]:
+                    await self._apply(m)
         except websockets.exceptions.ConnectionClosed:
             pass
+
+    async def _apply(self, m: dict) -> None:
+        t = m["type"]
+        if t == "LocalStorageGetItemRequestMessage" and self.answer_storage:
+            value, error = (None, _NO_STORAGE) if self.storage is None else (self.storage.get(m["key"]), None)
+            reply = {"type": "LocalStorageGetItemResponseMessage", "value": value, "error": error}
+            await self._ws.send(msgspec.msgpack.encode({**reply, "request_uuid": m["request_uuid"]}))
+        elif t == "LocalStorageSetItemMessage" and self.storage is not None:
+            self.storage[m["key"]] = m["value"]
+        elif t == "LocalStorageRemoveItemMessage" and self.storage is not None:
+            self.storage.pop(m["key"], None)
+        elif t == "NotificationShowMessage":
+            self.notifications.append(dict(m["props"]))
+        with self._gui_lock:
+            if t.startswith("Gui") and "props" in m and "uuid" in m:
+                props = dict(m["props"])
+                self.gui[m["uuid"]] = {
+                    "type": t,
+                    "label": props.get("label") or "",
+                    "value": m.get("value"),
+                    "container": m.get("container_uuid"),
+                    "props": props,
+                }
+            elif t == "GuiUpdateMessage" and m["uuid"] in self.gui:
+                entry = self.gui[m["uuid"]]
+                for k, v in m["updates"].items():
+                    if k == "value":
+                        entry["value"] = v
+                    else:
+                        entry["props"][k] = v
+                        if k == "label":
+                            entry["label"] = v
+            elif t == "GuiRemoveMessage":
+                self.gui.pop(m["uuid"], None)
+
+    def find(self, kind: str, label: str = "", exact: bool = False, inside: str | None = None) -> list[dict]:
+        """The GUI elements of a kind ("button", "text", "markdown", "folder", ...) whose label contains (or,
+        exact, is) `label`, in panel order, optionally only those inside the container of uuid `inside` (at
+        any depth); each a dict with "uuid", "label", "value", "container", "props"."""
+        want = f"Gui{kind.capitalize()}Message"
+        with self._gui_lock:
+            gui = dict(self.gui)
+
+        def within(e) -> bool:
+            c = e["container"]
+            while c is not None and c != inside:
+                c = gui[c]["container"] if c in gui else None
+            return c == inside
+
+        items = [{"uuid": u, **e} for u, e in gui.items() if e["type"] == want]
+        items = [e for e in items if (e["label"] == label if exact else label in e["label"])]
+        if inside is not None:
+            items = [e for e in items if within(e)]
+        return sorted(items, key=lambda e: e["props"].get("order", 0))
+
+    def markdown(self, inside: str | None = None) -> list[str]:
+        """The content of every markdown element shown (inside a container), in panel order."""
+        return [e["props"].get("_markdown", "") for e in self.find("markdown", inside=inside)]
+
+    def set_value(self, uuid: str, value) -> None:
+        """Change a GUI input (or click a button with value=True), by uuid, as the browser's panel would."""
+        self.send({"type": "GuiUpdateMessage", "uuid": uuid, "updates": {"value": value}})
 
     def send(self, message: dict) -> None:
         """Send one message (a dict with "type") as the browser would."""
@@ -97,10 +197,13 @@ class FakeBrowser:
         self._thread.join(5)
 
 
-def open_tab(server: viser.ViserServer, timeout: float = 10.0) -> tuple[FakeBrowser, viser.ClientHandle]:
-    """Connect a FakeBrowser and return it with the server's ClientHandle for it (after on_client_connect)."""
+def open_tab(
+    server: viser.ViserServer, timeout: float = 10.0, storage: dict[str, str] | None = ..., **browser_options
+) -> tuple[FakeBrowser, viser.ClientHandle]:
+    """Connect a FakeBrowser (with `storage` and other options, see FakeBrowser) and return it with the
+    server's ClientHandle for it (after on_client_connect)."""
     before = set(server.get_clients())
-    browser = FakeBrowser(server.get_port())
+    browser = FakeBrowser(server.get_port(), storage=storage, **browser_options)
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:
         new = set(server.get_clients()) - before
@@ -124,8 +227,10 @@ def wait_for(predicate, timeout: float = 10.0, interval: float = 0.01):
 
 # -- the app as a subprocess, as a user starts it (the browser test and the app benchmark) --------------------
 def app_command(*args: str) -> list[str]:
-    """`screwlab ARGS` as a user types it, or `python3 -m app.cli ARGS` when the console script is absent."""
-    exe = shutil.which("screwlab")
+    """`screwlab ARGS` as a user types it: the console script installed beside this Python (a `screwlab`
+    elsewhere on PATH may be another installation), or `python -m screwlab.cli ARGS` when there is none."""
+    beside = Path(sys.executable).parent / "screwlab"
+    exe = str(beside) if beside.exists() else shutil.which("screwlab")
     return [exe, *args] if exe else [sys.executable, "-m", "screwlab.cli", *args]
 
 

@@ -9,6 +9,7 @@ from __future__ import annotations
 import contextlib
 import io
 import os
+import tempfile
 
 import numpy as np
 import pytest
@@ -29,6 +30,8 @@ settings.load_profile("ci" if os.environ.get("CI") else "screwlab")
 def pytest_configure(config):
     # the marker is also declared here so the suite runs the same from a copy outside the checkout
     config.addinivalue_line("markers", "browser: drives headless Chromium against the app (slow)")
+    # the app started as a subprocess keeps its learner records here, never in the user's data directory
+    os.environ["SCREWLAB_DATA_DIR"] = tempfile.mkdtemp(prefix="screwlab-test-records-")
 
 
 def pytest_report_header(config):
@@ -72,6 +75,35 @@ def server():
     yield s
     with contextlib.redirect_stdout(io.StringIO()):
         s.stop()
+
+
+@pytest.fixture
+def make_app():
+    """make_app(start="home", records=None, **start_params): a real App on a free port (stopped after the test);
+    its app.tab(storage=..., **browser options) connects a stand-in browser (screwlab.testing.open_tab) and
+    returns (browser, ClientHandle) once the tab's page is built."""
+    apps, browsers = [], []
+
+    def make(start="home", records=None, **params):
+        with contextlib.redirect_stdout(io.StringIO()):
+            a = App(port=0, start=start, start_params=params, records=records)
+        apps.append(a)
+
+        def tab(storage=..., **options):
+            b, c = open_tab(a.server, storage=storage, **options)
+            browsers.append(b)
+            wait_for(lambda: a.page(c))
+            return b, c
+
+        a.tab = tab
+        return a
+
+    yield make
+    for b in browsers:
+        b.close()
+    for a in apps:
+        with contextlib.redirect_stdout(io.StringIO()):
+            a.stop()
 
 
 @pytest.fixture
