@@ -59,18 +59,21 @@ def _axis_frame_one(p: np.ndarray, z0: float, z1: float, z2: float) -> np.ndarra
 def segment_poses(a, b) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(midpoints, wxyz, lengths) for segments from a to b (..., 3): wxyz (..., 4) is the unit quaternion
     of the shortest rotation taking z to (b − a)/|b − a|, q ∝ (1 + ẑ·u, ẑ × u) (a half turn about x for
-    u = −z, the identity for a = b): it poses a unit cylinder of height 1 along local z between a and b."""
+    u = −z, the identity for a = b): it poses a unit cylinder of height 1 along local z between a and b.
+    Near u = −z, 1 + u_z is computed as (u_x² + u_y²)/(1 − u_z), which loses no digits to cancellation."""
     a = as_array(a, "a", (3,))
     b = as_array(b, "b", (3,))
     d = b - a
     lengths = np.sqrt(np.einsum("...i,...i->...", d, d))
     u = d / np.where(lengths > 0, lengths, 1.0)[..., None]
     q = np.zeros(d.shape[:-1] + (4,))
-    q[..., 0] = 1.0 + u[..., 2]
-    q[..., 1] = -u[..., 1]
-    q[..., 2] = u[..., 0]
+    ux, uy, uz = u[..., 0], u[..., 1], u[..., 2]
+    below = uz < 0
+    q[..., 0] = np.where(below, (ux * ux + uy * uy) / np.where(below, 1.0 - uz, 1.0), 1.0 + uz)
+    q[..., 1] = -uy
+    q[..., 2] = ux
     q[lengths == 0] = (1.0, 0.0, 0.0, 0.0)
-    q[(lengths > 0) & (q[..., 0] < 1e-9)] = (0.0, 1.0, 0.0, 0.0)
+    q[(lengths > 0) & (q[..., 0] == 0) & (ux == 0) & (uy == 0)] = (0.0, 1.0, 0.0, 0.0)  # exactly u = −z
     q /= np.sqrt(np.einsum("...i,...i->...", q, q))[..., None]
     return (a + b) / 2, q, lengths
 

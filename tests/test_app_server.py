@@ -109,9 +109,9 @@ def test_changes_that_pile_up_are_drawn_once_with_the_latest_value(make_app, mon
     theta = np.zeros(6)
     theta[1] = values[-1]
     target = sc.fk_space(UR5_M, UR5_S, theta)[:3, 3]
-    wait_for(lambda: np.allclose(world_pose(c, p.chain.ee.frame.name)[:3, 3], target, atol=1e-5), timeout=30)
+    wait_for(lambda: calls and calls[-1] == values[-1], timeout=30)  # the redraw of the latest value finished
+    assert np.allclose(world_pose(c, p.chain.ee.frame.name)[:3, 3], target, atol=1e-5)
     assert 1 <= len(calls) <= 5, calls
-    assert calls[-1] == pytest.approx(values[-1])
 
 
 def event_loop_thread(app) -> threading.Thread:

@@ -170,3 +170,14 @@ def test_segment_poses_of_the_degenerate_directions():
     z = np.zeros(3)
     _, q, length = geometry.segment_poses(np.array([z, z, z]), np.array([z, [0, 0, -2.0], [0, 0, 3.0]]))
     assert np.allclose(q, [[1, 0, 0, 0], [0, 1, 0, 0], [1, 0, 0, 0]]) and np.allclose(length, [0, 2, 3])
+
+
+@pytest.mark.parametrize("tilt", [1e-3, 1e-6, 3e-8, 1e-12])
+def test_segment_poses_near_the_antiparallel_direction(tilt):
+    """A segment a hair's breadth from −z is turned onto itself, not snapped onto −z (a half turn about x
+    would miss it by `tilt`)."""
+    from tests.scene_util import quat_matrix
+
+    d = np.array([math.sin(tilt), 0.0, -math.cos(tilt)])
+    _, q, length = geometry.segment_poses(np.zeros((1, 3)), d[None])
+    assert np.allclose(quat_matrix(q[0]) @ [0, 0, 1], d, atol=1e-15, rtol=0)
