@@ -37,7 +37,7 @@ from pathlib import Path
 from typing import Any
 
 FILE_NAME = "records.sqlite3"
-SCHEMA_VERSION = 2
+SCHEMA_VERSION = 3
 BUSY_S = 1.0  # how long a write waits for another process's write before it counts as a fault
 RETRY_BUSY_S = 0.05  # the same wait while retrying the journal (the user is waiting for the answer)
 RETRY_S = 15.0
@@ -146,6 +146,13 @@ def _text(value) -> str:
     return text
 
 
+def spreadsheet_safe(text) -> str:
+    """A CSV cell a spreadsheet reads as text: a leading = + - @ (or tab, CR) would make it a formula, so
+    such a cell is quoted with an apostrophe."""
+    text = str(text)
+    return "'" + text if text[:1] in ("=", "+", "-", "@", "\t", "\r") else text
+
+
 def name_key(name: str) -> str:
     """The form two names are compared in: NFKC, case-folded ('Ada' and 'ADA' are one learner)."""
     return unicodedata.normalize("NFKC", name).casefold()
@@ -249,7 +256,16 @@ def _v1_to_v2(db: sqlite3.Connection) -> None:
     )
 
 
-MIGRATIONS: dict[int, tuple[str, ...] | Callable[[sqlite3.Connection], None]] = {1: _V1, 2: _v1_to_v2}
+# Version 3: the answers of a class (`screwlab classroom`), one row per answer the teacher's console received,
+# kept for `screwlab classroom --report SESSION` (each student's own records get the answer too).
+_V3 = (
+    "CREATE TABLE class_answers (id INTEGER PRIMARY KEY, session TEXT NOT NULL, learner TEXT NOT NULL,"
+    " name TEXT NOT NULL, question TEXT NOT NULL, title TEXT NOT NULL, seed INTEGER, answer TEXT NOT NULL,"
+    " correct INTEGER NOT NULL, kind TEXT NOT NULL, at REAL NOT NULL)",
+    "CREATE INDEX class_answers_by_session ON class_answers(session, id)",
+)
+
+MIGRATIONS: dict[int, tuple[str, ...] | Callable[[sqlite3.Connection], None]] = {1: _V1, 2: _v1_to_v2, 3: _V3}
 
 
 def migrate(db: sqlite3.Connection) -> int:
@@ -724,6 +740,52 @@ class Records:
         """Every checked answer of a learner: (lesson, exercise, answer, correct, at), oldest first."""
         sql = "SELECT lesson, exercise, answer, correct, at FROM answers WHERE learner = ? ORDER BY id"
         return [(r[0], r[1], r[2], bool(r[3]), r[4]) for r in self._run(lambda tx: tx.all(sql, (learner.id,)), False)]
+
+    def record_class_answer(
+        self,
+        session: str,
+        learner: str,
+        name: str,
+        question: str,
+        title: str,
+        seed: int | None,
+        answer: str,
+        correct: bool,
+        kind: str = "",
+    ) -> None:
+        """One answer to a question put to a class, as the teacher's console received it."""
+        row = (
+            _text(session)[:64],
+            _text(learner)[:64],
+            _text(name)[:NAME_MAX],
+            _text(question)[:200],
+            _text(title)[:200],
+            seed,
+            _text(answer)[:ANSWER_MAX],
+            int(bool(correct)),
+            _text(kind)[:80],
+            time.time(),
+        )
+        sql = (
+            "INSERT INTO class_answers (session, learner, name, question, title, seed, answer, correct, kind, at)"
+            " VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)"
+        )
+        self._run(lambda tx: tx.write(sql, row))
+
+    def class_answers(self, session: str) -> list[dict]:
+        """Every answer of one class session, oldest first."""
+        sql = (
+            "SELECT name, question, title, seed, answer, correct, kind, at, learner FROM class_answers"
+            " WHERE session = ? ORDER BY id"
+        )
+        keys = ("name", "question", "title", "seed", "answer", "correct", "kind", "at", "learner")
+        rows = self._run(lambda tx: tx.all(sql, (str(session),)), False)
+        return [dict(zip(keys, (*r[:5], bool(r[5]), *r[6:]))) for r in rows]
+
+    def class_sessions(self) -> list[tuple[str, int]]:
+        """(session, answers) of every class session with answers, newest first."""
+        sql = "SELECT session, count(*), max(at) FROM class_answers GROUP BY session ORDER BY max(at) DESC"
+        return [(r[0], r[1]) for r in self._run(lambda tx: tx.all(sql), False)]
 
     def activity(self) -> list[Activity]:
         """Per learner and exercise: answers, right answers, hints, solutions, solved, last time (for reports)."""

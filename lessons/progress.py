@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 from screwlab.extensions import Resume, register_resume
 from screwlab.learners import printable
-from screwlab.records import Learner, Records
+from screwlab.records import Learner, Records, spreadsheet_safe
 
 from . import catalog
 
@@ -199,11 +199,6 @@ def write_table(table: list[Row], out) -> None:
             print("  ".join("-" * w for w in widths), file=out)
 
 
-def _spreadsheet_safe(text: str) -> str:
-    """A leading = + - @ (or tab, CR) would make a spreadsheet read the cell as a formula: quote it."""
-    return "'" + text if text[:1] in ("=", "+", "-", "@", "\t", "\r") else text
-
-
 def write_csv(table: list[Row], path) -> None:
     """The rows as CSV (UTF-8, one header line): learner, learner id, lesson number, id and title, solved,
     total, which, attempts, right, hints, solutions, last active (ISO 8601, local time)."""
@@ -214,7 +209,7 @@ def write_csv(table: list[Row], path) -> None:
         w.writerow(header)
         for r in table:
             last = time.strftime("%Y-%m-%dT%H:%M:%S", time.localtime(r.last)) if r.last else ""
-            name, lesson = _spreadsheet_safe(r.learner.name or r.learner.label), _spreadsheet_safe(r.lesson)
+            name, lesson = spreadsheet_safe(r.learner.name or r.learner.label), spreadsheet_safe(r.lesson)
             which = " ".join(map(str, r.which))
             counts = [r.solved, r.total, which, r.attempts, r.right, r.hints, r.solutions]
             w.writerow([name, r.learner.id, lesson, r.lesson_id, *counts, last])

@@ -127,6 +127,10 @@ def test_a_question_put_to_the_class_is_answered_and_aggregated(room):
     wait_for(lambda: role.session.results(posed.qid).answered == 3, timeout=T)
     r = role.session.results(posed.qid)
     assert (r.joined, r.answered, r.right) == (3, 3, 1)
+    kept = role.records.class_answers(role.session.id)  # the console keeps the session's answers ...
+    assert sorted(a["name"] for a in kept) == ["Ann", "Bo", "Cy"] and sum(a["correct"] for a in kept) == 1
+    ann = students.learner(tabs[0])  # ... and each student's own records get theirs
+    assert ann.name == "Ann" and [a[3] for a in students.records.answers(ann)] == [True]
     assert len(r.wrong) == 1 and r.wrong[0][1] == 2 and not r.missing
     teacher.open(tc, "class")
     console: ConsolePage = teacher.page(tc)

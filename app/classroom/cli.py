@@ -14,6 +14,8 @@ import sys
 import time
 
 from .. import workers
+from ..cli import add_records_options, open_records
+from ..records import spreadsheet_safe
 
 STUDENTS_HOST = "0.0.0.0"
 STUDENTS_PORT = 8080
@@ -72,14 +74,15 @@ def run_classroom(args: argparse.Namespace) -> int:
 
     if workers.worker_port() is not None:  # this process is one of the class's students' workers
         return run_student_worker(args)
+    if args.report:
+        return write_report(args)
     count = args.workers or workers.default_workers()
     session = Session()
     hub = Hub()
     pin = f"{secrets.randbelow(10**8):08d}" if args.teacher_host not in ("127.0.0.1", "localhost", "::1") else None
     try:
-        students = workers.Supervisor(
-            ["classroom", "--host", args.host], args.host, args.port, count, env=hub.env
-        ).start()
+        argv = ["classroom", "--host", args.host, *records_argv(args)]
+        students = workers.Supervisor(argv, args.host, args.port, count, env=hub.env).start()
     except (OSError, RuntimeError) as exc:
         print(f"screwlab classroom: cannot serve the students on {args.host}:{args.port}: {exc}", file=sys.stderr)
         hub.close()
@@ -87,7 +90,7 @@ def run_classroom(args: argparse.Namespace) -> int:
     urls = student_urls(args.host, students.port)
     try:
         with contextlib.redirect_stdout(io.StringIO()):
-            teacher = App(host=args.teacher_host, port=args.teacher_port, start="class")
+            teacher = App(host=args.teacher_host, port=args.teacher_port, start="class", records=open_records(args))
         role = TeacherRole(teacher, hub, session, urls, pin)
         teacher.gate = lambda client, key: key == "teacher-pin" or role.allowed(client)
     except OSError as exc:
@@ -124,6 +127,55 @@ def run_classroom(args: argparse.Namespace) -> int:
     return 0
 
 
+def records_argv(args: argparse.Namespace) -> list[str]:
+    """The records options again, for the workers' command line."""
+    if getattr(args, "no_records", False):
+        return ["--no-records"]
+    return ["--data-dir", str(args.data_dir)] if getattr(args, "data_dir", None) else []
+
+
+def write_report(args: argparse.Namespace) -> int:
+    """`screwlab classroom --report SESSION --csv FILE`: every answer of a past session, as CSV."""
+    import csv
+
+    records = open_records(args)
+    try:
+        rows = records.class_answers(args.report)
+        if not rows:
+            known = ", ".join(s for s, _ in records.class_sessions()[:10]) or "none yet"
+            print(f"screwlab classroom: no answers for session {args.report!r} (sessions: {known})", file=sys.stderr)
+            return 2
+        out = open(args.csv, "w", newline="", encoding="utf-8") if args.csv else sys.stdout  # noqa: SIM115
+        try:
+            w = csv.writer(out)
+            w.writerow(["session", "name", "question", "title", "same numbers", "answer", "correct", "mistake", "time"])
+            for r in rows:
+                at = time.strftime("%Y-%m-%d %H:%M:%S", time.localtime(r["at"]))
+                cells = [
+                    args.report,
+                    r["name"],
+                    r["question"],
+                    r["title"],
+                    "yes" if r["seed"] is not None else "no",
+                    r["answer"],
+                    "yes" if r["correct"] else "no",
+                    r["kind"],
+                    at,
+                ]
+                w.writerow([spreadsheet_safe(c) for c in cells])
+        finally:
+            if out is not sys.stdout:
+                out.close()
+        if args.csv:
+            print(f"screwlab classroom: wrote {len(rows)} answers of session {args.report} to {args.csv}")
+        return 0
+    except OSError as exc:
+        print(f"screwlab classroom: cannot write {args.csv}: {exc}", file=sys.stderr)
+        return 1
+    finally:
+        records.close()
+
+
 def run_student_worker(args: argparse.Namespace) -> int:
     """The body of a students' worker: `screwlab classroom` run again by the class's supervisor."""
     from ..cli import serve
@@ -148,4 +200,7 @@ def add_subcommands(sub) -> None:
         "--teacher-port", type=int, default=TEACHER_PORT, help=f"the console's port (default {TEACHER_PORT})"
     )
     p.add_argument("--workers", type=int, default=None, metavar="N", help="students' worker processes (default: cores)")
+    p.add_argument("--report", metavar="SESSION", help="write the answers of a past session (as CSV) and exit")
+    p.add_argument("--csv", metavar="FILE", help="the file --report writes (default: the terminal)")
+    add_records_options(p, True)
     p.set_defaults(run=run_classroom)

@@ -63,8 +63,9 @@ def bars(rows: list[tuple[str, int]], total: int) -> str:
 class TeacherRole:
     """Attached to the teacher's App: reads its leading tab, keeps the Session, talks to the hub."""
 
-    def __init__(self, app, hub, session: Session, student_urls: list[str], pin: str | None = None):
+    def __init__(self, app, hub, session: Session, student_urls: list[str], pin: str | None = None, records=None):
         self.app, self.hub, self.session = app, hub, session
+        self.records = records if records is not None else app.records  # where the class's answers are kept
         self.student_urls = list(student_urls)
         self.pin = pin
         self.unlocked: set[int] = set()
@@ -167,8 +168,22 @@ class TeacherRole:
                 bool(message.get("correct")),
                 str(message.get("kind", ""))[:80],
             )
-            if isinstance(qid, int):
-                self.session.record(qid, answer)
+            q = self.session.question
+            if isinstance(qid, int) and self.session.record(qid, answer) and q is not None and q.qid == qid:
+                try:
+                    self.records.record_class_answer(
+                        self.session.id,
+                        answer.sid,
+                        answer.name,
+                        q.key,
+                        q.title,
+                        q.seed,
+                        answer.text,
+                        answer.correct,
+                        answer.kind,
+                    )
+                except Exception:  # the records say their own faults; the class goes on
+                    log.exception("could not keep a class answer")
         self._refresh()
 
     def _worker_gone(self, wid: int) -> None:

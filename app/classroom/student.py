@@ -11,6 +11,7 @@ console through the hub (a worker sends the hub only its roster and its students
 from __future__ import annotations
 
 import html
+import json
 import logging
 import os
 import secrets
@@ -29,6 +30,8 @@ log = logging.getLogger("screwlab")
 
 MAX_NAME = 40
 MAX_ANSWER = 400
+CLASS_KEY = "screwlab-class"  # the browser remembers the session it joined (its id and the name), not records
+TIMEOUT_S = 3.0
 
 
 def clean_name(text: str) -> str:
@@ -67,7 +70,7 @@ class StudentRole:
         self._closed = False
         app.start, app.start_params = "join", {}
         app.classroom = self
-        app.gate = lambda client, key: key == "join" or self.tab(client).joined
+        app.gate = lambda client, key: key == "join" or self.is_joined(client)
         app.decorators.append(self._decorate)
         app.server.on_client_disconnect(self._gone)
         self.link = None
@@ -119,6 +122,11 @@ class StudentRole:
         with self._lock:
             return self.tabs.setdefault(client.client_id, Tab(client))
 
+    def is_joined(self, client) -> bool:
+        with self._lock:
+            tab = self.tabs.get(client.client_id)
+        return tab is not None and tab.joined
+
     def joined_tabs(self) -> list[Tab]:
         with self._lock:
             return [t for t in self.tabs.values() if t.joined]
@@ -129,17 +137,29 @@ class StudentRole:
         if tab is not None and tab.joined:
             self.send_roster()
 
-    def join(self, client, name: str, code: str, learner: str = "") -> None:
-        """Join the class as `name` with the session's code (ValueError, shown to that tab, otherwise)."""
-        name = clean_name(name)
-        if not name:
-            raise ValueError("type your name to join")
+    def join(self, client, name: str, code: str, pin: str = "", remembered: bool = False) -> None:
+        """Join the class as `name` with the session's code (ValueError, shown to that tab, otherwise). The
+        name is a learner's of the records (a PIN if that learner has one); `remembered`: this browser joined
+        this session before (a reload, or its worker restarted) as the learner it still has."""
         expected = str(self.session.get("code", ""))
         if expected and code.strip().upper() != expected:
             raise ValueError("that is not this class's join code (it is on the projector)")
+        learner = self.app.learner(client)
+        if not (remembered and learner.name):
+            name = clean_name(name)
+            if not name:
+                raise ValueError("type your name to join")
+            learner, _ = self.app.learners.sign_in(client, name, pin)
         tab = self.tab(client)
         with self._lock:
-            tab.name, tab.learner, tab.joined, tab.following = name, learner, True, True
+            tab.name, tab.learner, tab.joined, tab.following = learner.name or name, learner.id, True, True
+        remember = json.dumps({"session": self.session.get("id"), "name": tab.name})
+        storage = getattr(client, "local_storage", None)
+        if storage is not None:
+            try:
+                storage.set_item(CLASS_KEY, remember)
+            except Exception:  # a browser that keeps nothing joins again by hand after a reload
+                log.debug("could not remember the class in tab %s", client.client_id, exc_info=True)
         self.send_roster()
         if self.question is not None:
             self._show_question(tab)
@@ -189,8 +209,8 @@ class StudentRole:
 
     def _apply(self, tab: Tab, state: dict) -> None:
         key = state.get("page")
-        if key not in PAGES or not PAGES[key].shared:
-            return
+        if key not in PAGES or not PAGES[key].shared or not self.is_joined(tab.client):
+            return  # (a tab that went away meanwhile is not followed)
         run = guarded(tab.client, lambda: self._apply_now(tab, state), title="Could not follow the teacher")
         run()
 
@@ -257,10 +277,33 @@ class StudentRole:
         question, seed = found
         guarded(tab.client, lambda: QuestionView.show(self, tab, question, seed), title="Could not show the question")()
 
+    def remembered(self, client) -> bool:
+        """Whether this browser joined this session before (read from its storage; waits for the browser)."""
+        storage = getattr(client, "local_storage", None)
+        if storage is None or not self.session.get("id"):
+            return False
+        try:
+            data = json.loads(storage.get_item(CLASS_KEY, timeout=TIMEOUT_S) or "{}")
+        except (RuntimeError, TimeoutError, ValueError, TypeError):
+            return False
+        return isinstance(data, dict) and data.get("session") == self.session.get("id")
+
     def submit(self, tab: Tab, question: Question, seed: int, text: str):
         text = str(text)[:MAX_ANSWER]
         verdict = question.check(text, seed)
         q = self.question or {}
+        lesson, _, exercise = question.key.partition("/")
+        try:
+            self.app.records.record_answer(
+                self.app.learner(tab.client),
+                lesson,
+                exercise or question.key,
+                text,
+                {"seed": seed, "class": self.session.get("id")},
+                verdict.correct,
+            )
+        except Exception:  # the records say their own faults; the class goes on
+            log.exception("could not record a class answer")
         self.send(
             {
                 "t": "answer",
@@ -338,17 +381,32 @@ class JoinPage(Page):
 
     def __init__(self, client, app=None, **params):
         super().__init__(client, app, **params)
+        learner = app.learner(client) if app is not None else None
         with self.panel:
             self.gui.add_markdown(
                 "**Join the class.** Type your name (classmates and the teacher see it) and the join code "
-                "shown on the projector."
+                "shown on the projector. A PIN only if you gave your name one."
             )
-            self.name_field = self.gui.add_text("your name", "")
+            self.name_field = self.gui.add_text("your name", (learner.name or "") if learner else "")
+            self.pin_field = self.gui.add_text("PIN (if you have one)", "")
             self.code_field = self.gui.add_text("join code", "")
             self.join_button = self.on(self.gui.add_button("Join", icon=viser.Icon.LOGIN), lambda _: self.join())
+        role = getattr(app, "classroom", None)
+        if role is not None and learner is not None and learner.name:
+            threading.Thread(target=self._rejoin, args=(role,), daemon=True, name="class-rejoin").start()
+
+    def _rejoin(self, role) -> None:
+        """A browser that joined this session before (a reload, a restarted worker) joins again by itself."""
+        if role.remembered(self.client) and not self.closed:
+            with self.lock:
+                if not self.closed:
+                    guarded(
+                        self.client, lambda: role.join(self.client, "", role.session.get("code", ""), remembered=True)
+                    )()
 
     def join(self) -> None:
         role = getattr(self.app, "classroom", None)
         if role is None:
             raise RuntimeError("this server is not serving a class")
-        role.join(self.client, self.name_field.value, self.code_field.value)
+        pin, self.pin_field.value = self.pin_field.value, ""
+        role.join(self.client, self.name_field.value, self.code_field.value, pin=pin)
