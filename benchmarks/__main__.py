@@ -1,7 +1,8 @@
 """Run every ``benchmarks/bench_*.py`` module and print its table.
 
-Each module exposes ``table() -> (title, header, rows)``; ``python3 -m benchmarks [name ...]`` runs all
-of them (or only those whose name contains one of the given words) from the repository root.
+Each module exposes ``table() -> (title, header, rows)``, or ``tables()`` returning a list of them;
+``python3 -m benchmarks [name ...]`` runs all of them (or only those whose name contains one of the given
+words) from the repository root.
 """
 
 from __future__ import annotations
@@ -44,8 +45,9 @@ def main(argv: list[str]) -> int:
         return 1
     for name in names:
         start = time.perf_counter()
-        title, header, rows = importlib.import_module(f"benchmarks.{name}").table()
-        print(format_table(title, header, rows))
+        module = importlib.import_module(f"benchmarks.{name}")
+        for title, header, rows in module.tables() if hasattr(module, "tables") else [module.table()]:
+            print(format_table(title, header, rows), end="\n\n", flush=True)
         print(f"({name}: {time.perf_counter() - start:.1f} s)\n", flush=True)
     return 0
 

@@ -75,7 +75,73 @@ def table():
     return title, header, rows
 
 
+PEER_N = 10_000
+PEER_LOOP = {"pinocchio": 2000, "Modern Robotics": 50}
+PEER_ROUNDS = 15
+PEER_TARGET = 2.0  # pinocchio's rnea loop / screwcore batched inverse_dynamics, medians, at N = 10,000
+
+
+def peer_table():
+    import os
+
+    import modern_robotics as mr
+
+    from benchmarks import peers
+
+    robot = sc.ur5_chain()
+    rng = np.random.default_rng(2)
+    theta = rng.uniform(-np.pi, np.pi, (PEER_N, robot.dof))
+    dtheta, ddtheta = rng.normal(size=(2, PEER_N, robot.dof))
+    calls = {"screwcore inverse_dynamics": (lambda: sc.inverse_dynamics(robot, theta, dtheta, ddtheta), PEER_N)}
+    pin = peers.pinocchio()
+    if pin is not None:
+        model, _ = peers.pinocchio_model(robot)
+        peers.check_pinocchio_dynamics(robot, model, (theta[0], dtheta[0], ddtheta[0]))
+        data = model.createData()
+        k = PEER_LOOP["pinocchio"]
+        few = list(zip(theta[:k], dtheta[:k], ddtheta[:k]))
+
+        def rnea():
+            for q, v, a in few:
+                pin.rnea(model, data, q, v, a)
+
+        calls["pinocchio rnea"] = (rnea, k)
+    Slist, Mlist, Glist = robot.screws.T, list(robot.mlist), list(robot.link_inertias)
+    k = PEER_LOOP["Modern Robotics"]
+    g, f_tip = np.array([0.0, 0.0, -9.81]), np.zeros(6)
+
+    def modern_robotics():
+        for i in range(k):
+            mr.InverseDynamics(theta[i], dtheta[i], ddtheta[i], g, f_tip, Mlist, Glist, Slist)
+
+    calls["Modern Robotics InverseDynamics"] = (modern_robotics, k)
+    t = peers.interleaved({k: c for k, (c, _) in calls.items()}, PEER_ROUNDS, {k: n for k, (_, n) in calls.items()})
+    ours = t["screwcore inverse_dynamics"]
+    rows = []
+    for name, (med, best) in t.items():
+        ratio_med = med / ours[0]
+        verdict = ""
+        if name == "pinocchio rnea":
+            verdict = f"≥ {PEER_TARGET:g}×: {'met' if ratio_med >= PEER_TARGET else 'NOT met'}"
+        how = "batched" if name.startswith("screwcore") else "loop"
+        rows.append([name, how, med * 1e6, best * 1e6, ratio_med, best / ours[1], verdict])
+    if pin is None:
+        rows.append(["pinocchio (not installed: pip install 'screwlab[bench]')", "", "", "", "", "", ""])
+    title = (
+        f"inverse dynamics against the peers, UR5 (Modern Robotics' inertias), N = {PEER_N:,}: CPU µs per "
+        f"configuration, median of {PEER_ROUNDS} interleaved rounds (best beside it); ratio = that row / "
+        f"screwcore (load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores)"
+    )
+    header = ["call", "how", "median µs", "best µs", "ratio (median)", "ratio (best)", "target"]
+    return title, header, rows
+
+
+def tables():
+    return [table(), peer_table()]
+
+
 if __name__ == "__main__":
     from benchmarks.__main__ import format_table
 
-    print(format_table(*table()))
+    for t in tables():
+        print(format_table(*t), end="\n\n")

@@ -88,3 +88,95 @@ def table():
     )
     header = ["operation", "N", "batched µs", "loop µs", "speed-up", "target (batched µs)"]
     return title, header, [row for rows in by_op.values() for row in rows]
+
+
+PEER_N = 10_000  # screwcore's batch; the loops of the peers run over the first PEER_LOOP of its configurations
+PEER_LOOP = {"pinocchio": 2000, "Modern Robotics": 100}
+PEER_ROUNDS = 15
+PEER_TARGET = 2.0  # pinocchio's loop / screwcore batched, medians, for fk + J at N = 10,000
+
+
+def _peer_calls(robot, theta):
+    """{name: (call, configurations per call)}: screwcore batched, pinocchio and MR looped, on the same UR5."""
+    import modern_robotics as mr
+
+    from benchmarks import peers
+
+    M, S = robot.home, robot.screws
+    calls = {
+        "screwcore fk_jacobian_space": (lambda: sc.fk_jacobian_space(M, S, theta), len(theta)),
+        "screwcore fk_space + jacobian_space": (
+            lambda: (sc.fk_space(M, S, theta), sc.jacobian_space(S, theta)),
+            len(theta),
+        ),
+    }
+    pin = peers.pinocchio()
+    if pin is not None:
+        model, tool = peers.pinocchio_model(robot)
+        peers.check_pinocchio_kinematics(robot, model, tool, theta[0])
+        data, WORLD = model.createData(), pin.ReferenceFrame.WORLD
+        few = list(theta[: PEER_LOOP["pinocchio"]])
+
+        def frame_jacobian():
+            for q in few:
+                pin.computeFrameJacobian(model, data, q, tool, WORLD)
+                pin.updateFramePlacement(model, data, tool)  # the tool pose T (computeFrameJacobian leaves it)
+
+        def joint_jacobians():
+            for q in few:
+                pin.computeJointJacobians(model, data, q)
+                pin.updateFramePlacement(model, data, tool)
+                pin.getFrameJacobian(model, data, tool, WORLD)
+
+        calls["pinocchio computeFrameJacobian"] = (frame_jacobian, len(few))
+        calls["pinocchio computeJointJacobians + getFrameJacobian"] = (joint_jacobians, len(few))
+    few_mr, Slist = theta[: PEER_LOOP["Modern Robotics"]], S.T
+
+    def modern_robotics():
+        for q in few_mr:
+            mr.FKinSpace(M, Slist, q), mr.JacobianSpace(Slist, q)
+
+    calls["Modern Robotics FKinSpace + JacobianSpace"] = (modern_robotics, len(few_mr))
+    return calls
+
+
+def peer_table():
+    from benchmarks import peers
+
+    robot = sc.load_robot("ur5")
+    theta = np.random.default_rng(1).uniform(-np.pi, np.pi, (PEER_N, robot.dof))
+    calls = _peer_calls(robot, theta)
+    t = peers.interleaved({k: c for k, (c, _) in calls.items()}, PEER_ROUNDS, {k: n for k, (_, n) in calls.items()})
+    ours = t["screwcore fk_jacobian_space"]
+    pins = [k for k in t if k.startswith("pinocchio")]
+    best_pin = min(pins, key=lambda k: t[k][0]) if pins else None
+    rows = []
+    for k, (med, best) in t.items():
+        ratio_med, ratio_best = med / ours[0], best / ours[1]
+        verdict = ""
+        if k == best_pin:
+            verdict = f"≥ {PEER_TARGET:g}× (faster pinocchio call): {'met' if ratio_med >= PEER_TARGET else 'NOT met'}"
+        rows.append(
+            [
+                k,
+                "batched" if k.startswith("screwcore") else "loop",
+                med * 1e6,
+                best * 1e6,
+                ratio_med,
+                ratio_best,
+                verdict,
+            ]
+        )
+    if best_pin is None:
+        rows.append(["pinocchio (not installed: pip install 'screwlab[bench]')", "", "", "", "", "", ""])
+    title = (
+        f"fk + space Jacobian against the peers, UR5, N = {PEER_N:,}: CPU µs per configuration, median of "
+        f"{PEER_ROUNDS} interleaved rounds (best beside it); ratio = that row / screwcore fk_jacobian_space "
+        f"(load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores)"
+    )
+    header = ["call", "how", "median µs", "best µs", "ratio (median)", "ratio (best)", "target"]
+    return title, header, rows
+
+
+def tables():
+    return [table(), peer_table()]

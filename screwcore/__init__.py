@@ -14,7 +14,6 @@ from .dualquat import (
     sclerp_axis,
 )
 from .dynamics import (
-    Chain,
     LinkWrenches,
     Trajectory,
     body_wrench,
@@ -120,7 +119,6 @@ from .so3 import (
 
 __all__ = [
     "CONTACT_MODELS",
-    "Chain",
     "Closure",
     "Cylindroid",
     "IKResult",

@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 
-ORTHONORMAL_TOL = 1e-6
+from .tolerances import ORTHONORMAL as ORTHONORMAL_TOL
 
 _CHECKED: set[tuple] = set()  # the bytes of small transforms already found valid (a cache for hot loops)
 _CHECKED_MAX = 256

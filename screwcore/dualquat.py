@@ -10,9 +10,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from . import _core, tolerances
 from ._checks import as_array, as_transform
-from .se3 import _compose
-from .so3 import _A_SERIES, _exp_so3, _log_so3, _series, rodrigues_coefficients
 
 
 def _qmul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -26,29 +25,6 @@ def _qmul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 def _qconj(q: np.ndarray) -> np.ndarray:
     return q * np.array([1.0, -1.0, -1.0, -1.0])
-
-
-def _quat_from_rotation(R: np.ndarray) -> np.ndarray:
-    """Unit quaternion (w ≥ 0) of R by Shepperd's method: the largest of 4w², 4x², 4y², 4z² is taken as pivot."""
-    m00, m11, m22 = R[..., 0, 0], R[..., 1, 1], R[..., 2, 2]
-    d = np.stack([1 + m00 + m11 + m22, 1 + m00 - m11 - m22, 1 - m00 + m11 - m22, 1 - m00 - m11 + m22], axis=-1)
-    k = np.argmax(d, axis=-1)
-    s = 2.0 * np.sqrt(np.maximum(np.take_along_axis(d, k[..., None], axis=-1)[..., 0], 1e-300))
-    a21, a12 = R[..., 2, 1] - R[..., 1, 2], R[..., 2, 1] + R[..., 1, 2]
-    a02, a20 = R[..., 0, 2] - R[..., 2, 0], R[..., 0, 2] + R[..., 2, 0]
-    a10, a01 = R[..., 1, 0] - R[..., 0, 1], R[..., 1, 0] + R[..., 0, 1]
-    cands = np.stack(
-        [
-            np.stack([s * s / 4, a21, a02, a10], axis=-1),
-            np.stack([a21, s * s / 4, a01, a20], axis=-1),
-            np.stack([a02, a01, s * s / 4, a12], axis=-1),
-            np.stack([a10, a20, a12, s * s / 4], axis=-1),
-        ],
-        axis=-2,
-    )
-    q = np.take_along_axis(cands, k[..., None, None], axis=-2)[..., 0, :] / s[..., None]
-    q = q / np.linalg.norm(q, axis=-1, keepdims=True)
-    return q * np.where(q[..., :1] < 0, -1.0, 1.0)
 
 
 def _rotation_from_quat(q: np.ndarray) -> np.ndarray:
@@ -75,14 +51,14 @@ def _pure(p: np.ndarray) -> np.ndarray:
 def dualquat_from_se3(T) -> np.ndarray:
     """Q = (r, d) with r the unit quaternion of R (scalar part w ≥ 0) and d = ½ (0, p) r."""
     T = as_transform(T, "T")
-    r = _quat_from_rotation(T[..., :3, :3])
+    r = _core.quaternion(T[..., :3, :3])
     return np.concatenate([r, 0.5 * _qmul(_pure(T[..., :3, 3]), r)], axis=-1)
 
 
 def _as_dualquat(Q, name: str) -> np.ndarray:
     Q = as_array(Q, name, (8,))
     n = np.linalg.norm(Q[..., :4], axis=-1)
-    if np.any(n < 1e-12):
+    if np.any(n < tolerances.REAL_PART):
         raise ValueError(f"{name} has a zero real part: it is not a rigid motion")
     return Q
 
@@ -96,7 +72,7 @@ def dualquat_to_se3(Q) -> np.ndarray:
     n = np.linalg.norm(Q[..., :4], axis=-1, keepdims=True)
     r, d = Q[..., :4] / n, Q[..., 4:] / n
     p = 2.0 * _qmul(d, _qconj(r))[..., 1:]
-    return _compose(_rotation_from_quat(r), p)
+    return _core.compose(_rotation_from_quat(r), p)
 
 
 def dualquat_mul(A, B) -> np.ndarray:
@@ -126,10 +102,10 @@ def _sinc_k(phi: np.ndarray):
     small = phi < 0.1
     safe = np.where(small, 1.0, phi)
     t2 = phi * phi
-    sinc = np.where(small, _series(t2, _A_SERIES), np.sin(safe) / safe)
+    sinc = np.where(small, _core.series(t2, _core.A_SERIES), np.sin(safe) / safe)
     k = np.where(
         small,
-        _series(t2, (-1 / 3, 1 / 30, -1 / 840, 1 / 45360, -1 / 3991680)),
+        _core.series(t2, (-1 / 3, 1 / 30, -1 / 840, 1 / 45360, -1 / 3991680)),
         (np.cos(safe) - np.sin(safe) / safe) / (safe * safe),
     )
     return sinc, k
@@ -180,11 +156,11 @@ def sclerp_axis(T0, T1):
     T(s) = exp_se3(s V_s) · T0. Returns (V_s, screw_axis(V_s)) with V_s (..., 6); the axis point,
     direction and pitch are for drawing (pitch inf for a pure translation)."""
     from .screws import screw_axis
-    from .se3 import _apply_adjoint, inv_se3, log_se3
+    from .se3 import inv_se3, log_se3
 
     T0 = as_transform(T0, "T0")
     T1 = as_transform(T1, "T1")
-    V = _apply_adjoint(T0[..., :3, :3], T0[..., :3, 3], log_se3(inv_se3(T0) @ T1))
+    V = _core.apply_adjoint(T0[..., :3, :3], T0[..., :3, 3], log_se3(inv_se3(T0) @ T1))
     return V, screw_axis(V)
 
 
@@ -199,9 +175,9 @@ def decoupled_interp(T0, T1, s) -> np.ndarray:
     T1 = as_transform(T1, "T1")
     s = as_array(s, "s")
     R0, p0, R1, p1 = T0[..., :3, :3], T0[..., :3, 3], T1[..., :3, :3], T1[..., :3, 3]
-    w, _ = _log_so3(np.swapaxes(R0, -1, -2) @ R1)
+    w, _ = _core.log_rotation(np.swapaxes(R0, -1, -2) @ R1)
     w = s[..., None] * w
-    A, B, _, c = rodrigues_coefficients(np.linalg.norm(w, axis=-1))
-    R = R0 @ _exp_so3(w, A, B, c)
+    A, B, _, c = _core.rodrigues_coefficients(np.linalg.norm(w, axis=-1))
+    R = R0 @ _core.exp_rotation(w, A, B, c)
     p = (1.0 - s)[..., None] * p0 + s[..., None] * p1
-    return _compose(R, p)
+    return _core.compose(R, p)

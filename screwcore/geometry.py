@@ -11,10 +11,9 @@ from typing import NamedTuple
 
 import numpy as np
 
+from . import _core, tolerances
 from ._checks import as_array
 from .screws import ScrewAxis, screw_axis
-from .se3 import _compose, _exp_rp
-from .so3 import _cross
 
 
 def _unit(d: np.ndarray, name: str) -> np.ndarray:
@@ -34,9 +33,9 @@ def axis_frame(point, direction) -> np.ndarray:
     z = _unit(d, "direction")
     a = np.where((np.abs(z[..., :1]) < 0.9), np.array([1.0, 0.0, 0.0]), np.array([0.0, 1.0, 0.0]))
     x = _unit(a - np.sum(a * z, axis=-1, keepdims=True) * z, "direction")
-    y = _cross(z, x)
+    y = _core.cross(z, x)
     R = np.stack([x, y, z], axis=-1)
-    return _compose(R, p * np.ones_like(z))
+    return _core.compose(R, p * np.ones_like(z))
 
 
 def _axis_frame_one(p: np.ndarray, z0: float, z1: float, z2: float) -> np.ndarray:
@@ -132,7 +131,7 @@ def helical_field(V, near, extent: float, n: int) -> HelicalField:
     w0, w1, w2 = V[:3].tolist()
     velocities = points @ np.array([[0.0, w2, -w1], [-w2, 0.0, w0], [w1, -w0, 0.0]]) + V[3:]  # p @ [ω]ᵀ
     speed = np.sqrt(np.einsum("ij,ij->i", velocities, velocities))
-    moving = speed > 1e-9 * float(speed.max(initial=0.0))
+    moving = speed > tolerances.FIELD_ZERO * float(speed.max(initial=0.0))
     if not moving.all():
         points, velocities, speed = points[moving], velocities[moving], speed[moving]
     return HelicalField(axis, points, velocities, speed)
@@ -153,7 +152,7 @@ def screw_path(S, point, thetas) -> np.ndarray:
     S = as_array(S, "S", (6,))
     p = as_array(point, "point", (3,))
     th = as_array(thetas, "thetas").reshape(-1)
-    R, t = _exp_rp(S[None, :] * th[:, None])
+    R, t = _core.exp_rp(S[None, :] * th[:, None])
     return np.einsum("mij,j->mi", R, p) + t
 
 

@@ -27,6 +27,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from . import tolerances
 from ._checks import as_array
 
 CONTACT_MODELS = ("frictionless", "friction", "soft")
@@ -132,7 +133,7 @@ def _closure(W: np.ndarray, tol: float) -> tuple[bool, float]:
     return True, float(max(0.0, np.min(-hull.equations[:, -1])))
 
 
-def force_closure(G, length: float = 1.0, tol: float = 1e-9) -> Closure:
+def force_closure(G, length: float = 1.0, tol: float = tolerances.CLOSURE) -> Closure:
     """Decide whether the columns w_j of G (..., 6, m) positively span ℝ⁶ (every wrench on the object
     can be balanced by contact forces inside the friction cones), and measure by how much.
 

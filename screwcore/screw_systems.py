@@ -15,6 +15,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from . import _core, tolerances
 from ._checks import as_array
 from .screws import reciprocal_basis
 
@@ -46,7 +47,7 @@ class ScrewSpan(NamedTuple):
     basis: np.ndarray
 
 
-def screw_span(screws, tol: float = 1e-9) -> ScrewSpan:
+def screw_span(screws, tol: float = tolerances.SPAN) -> ScrewSpan:
     """The screw system spanned by the rows of screws (k, 6): rank r (singular values above
     tol·max(1, σ_max)) and the first r right singular vectors as an orthonormal basis.
     Rows keep their type: a span of twists has twist rows, a span of wrenches wrench rows."""
@@ -54,18 +55,18 @@ def screw_span(screws, tol: float = 1e-9) -> ScrewSpan:
     if S.shape[0] == 0:
         return ScrewSpan(0, np.zeros((0, 6)))
     _, sv, vt = np.linalg.svd(S)
-    r = int((sv > tol * max(1.0, sv[0])).sum())
+    r = _core.rank(sv, tol)
     return ScrewSpan(r, vt[:r].copy())
 
 
-def reciprocal_wrenches(twists, tol: float = 1e-9) -> np.ndarray:
+def reciprocal_wrenches(twists, tol: float = tolerances.SPAN) -> np.ndarray:
     """Wrenches F = (m, f) with ω·m + v·f = 0 for every twist row: the null space of the twist matrix,
     (6 - rank, 6) orthonormal rows. These are the wrenches a joint system with these twists cannot
     move against (constraint wrenches)."""
     return reciprocal_basis(_screw_matrix(twists, "twists"), tol)
 
 
-def reciprocal_twists(wrenches, tol: float = 1e-9) -> np.ndarray:
+def reciprocal_twists(wrenches, tol: float = tolerances.SPAN) -> np.ndarray:
     """Twists V = (ω, v) with ω·m + v·f = 0 for every wrench row: the null space of the wrench matrix,
     (6 - rank, 6) orthonormal rows (the motions on which these wrenches do no work, e.g. the freedoms
     left by a set of contact or leg forces)."""
@@ -108,7 +109,7 @@ class Cylindroid(NamedTuple):
 
 def _rank(M: np.ndarray, tol: float) -> tuple[int, np.ndarray]:
     _, sv, vt = np.linalg.svd(M)
-    return int((sv > tol * max(1.0, sv[0] if sv.size else 0.0)).sum()), vt
+    return _core.rank(sv, tol), vt
 
 
 def _principal_pair(B: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -126,12 +127,7 @@ def _principal_pair(B: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return X.T @ B, h
 
 
-def _axis_point(V: np.ndarray) -> np.ndarray:
-    w, v = V[:3], V[3:]
-    return np.cross(w, v) / (w @ w)
-
-
-def cylindroid(screws, tol: float = 1e-9) -> Cylindroid:
+def cylindroid(screws, tol: float = tolerances.SPAN) -> Cylindroid:
     """Principal screws, principal pitches and centre of the 2-system spanned by two (or more) twists
     whose rotational parts are independent. Every screw of the pencil is V(φ) = cos φ·V_a + sin φ·V_b,
     with pitch h(φ) = h_a cos²φ + h_b sin²φ (see cylindroid_screws)."""
@@ -139,11 +135,11 @@ def cylindroid(screws, tol: float = 1e-9) -> Cylindroid:
     dim, B = screw_span(S, tol)
     if dim != 2:
         raise ValueError(f"screws must span a 2-system to form a cylindroid, they span {dim} dimension(s)")
-    if _rank(B[:, :3], 1e-7)[0] < 2:
+    if _rank(B[:, :3], tolerances.SPAN_ROTATION)[0] < 2:
         raise ValueError("screws contain a pure translation (ω parts dependent): no cylindroid, see classify_screws")
     principal, h = _principal_pair(B)
     wa, wb = principal[0, :3], principal[1, :3]
-    qa, qb = _axis_point(principal[0]), _axis_point(principal[1])
+    qa, qb = _core.axis_point(principal[:, :3], principal[:, 3:])
     t = np.linalg.lstsq(np.stack([wa, -wb], axis=1), qb - qa, rcond=None)[0]
     center = qa + t[0] * wa
     n = np.cross(wa, wb)
@@ -185,7 +181,7 @@ def _unit(V: np.ndarray) -> np.ndarray:
     return V / (nw if nw > 1e-9 * np.linalg.norm(V) else np.linalg.norm(V))
 
 
-def classify_screws(screws, tol: float = 1e-9) -> ScrewSystemClass:
+def classify_screws(screws, tol: float = tolerances.SPAN) -> ScrewSystemClass:
     """Dimension, kind and principal screws of the system spanned by twists (k, 6) (pass wrenches
     through wrench_to_twist first). See ScrewSystemClass for the kinds; 2-systems with independent
     rotations are classified by their principal pitches (cylindroid)."""
@@ -201,7 +197,7 @@ def classify_screws(screws, tol: float = 1e-9) -> ScrewSystemClass:
         return ScrewSystemClass(1, "line" if abs(h) <= tol else "screw", V[None], np.array([h]))
     if dim != 2:
         return ScrewSystemClass(dim, f"{dim}-system", B, np.zeros(0))
-    rank_w, wt = _rank(B[:, :3], 1e-7)
+    rank_w, wt = _rank(B[:, :3], tolerances.SPAN_ROTATION)
     if rank_w == 2:
         principal, h = _principal_pair(B)
         same = abs(h[1] - h[0]) <= tol * (1.0 + abs(h[0]) + abs(h[1]))

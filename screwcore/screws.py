@@ -7,11 +7,10 @@ from typing import NamedTuple
 
 import numpy as np
 
+from . import _core, tolerances
 from ._checks import as_array, as_transform
-from .se3 import _apply_adjoint
-from .so3 import _cross
 
-ZERO_TOL = 1e-12  # |ω| ≤ ZERO_TOL·|V| counts as ω = 0
+ZERO_TOL = tolerances.ZERO_ROTATION  # |ω| ≤ ZERO_TOL·|V| counts as ω = 0
 
 
 class ScrewAxis(NamedTuple):
@@ -62,7 +61,7 @@ def screw_axis(V) -> ScrewAxis:
         return _screw_axis_one(*V.tolist())
     w, v, nw, nv, translation = _split(V, "V")
     nw_safe = np.where(translation, 1.0, nw)
-    point = _cross(w, v) / (nw_safe * nw_safe)[..., None]
+    point = _core.axis_point(np.where(translation[..., None], 1.0, w), v)
     t = translation[..., None]
     return ScrewAxis(
         point=np.where(t, 0.0, point),
@@ -80,7 +79,7 @@ def _screw_axis_one(w0: float, w1: float, w2: float, v0: float, v1: float, v2: f
     if nw <= ZERO_TOL * math.hypot(nw, nv):
         return ScrewAxis(np.zeros(3), np.array([v0 / nv, v1 / nv, v2 / nv]), math.inf, nv)
     nw2 = nw * nw
-    point = np.array([(w1 * v2 - w2 * v1) / nw2, (w2 * v0 - w0 * v2) / nw2, (w0 * v1 - w1 * v0) / nw2])
+    point = _core.axis_point(np.array([w0, w1, w2]), np.array([v0, v1, v2]))
     return ScrewAxis(point, np.array([w0 / nw, w1 / nw, w2 / nw]), (w0 * v0 + w1 * v1 + w2 * v2) / nw2, nw)
 
 
@@ -97,7 +96,7 @@ def twist_from_screw(point, direction, pitch, magnitude=1.0) -> np.ndarray:
         raise ValueError("direction must be a non-zero vector")
     s = d / n[..., None]
     inf = np.isinf(h)[..., None]
-    v = np.where(inf, s, -_cross(s, q) + np.where(inf, 0.0, h[..., None]) * s)
+    v = np.where(inf, s, -_core.cross(s, q) + np.where(inf, 0.0, h[..., None]) * s)
     w, v = np.broadcast_arrays(np.where(inf, 0.0, s), v)
     return mag[..., None] * np.concatenate([w, v], axis=-1)
 
@@ -106,7 +105,7 @@ def point_velocity(V, points) -> np.ndarray:
     """v_p = v + ω × p: the velocity of the body point at p (space coordinates)."""
     V = as_array(V, "V", (6,))
     p = as_array(points, "points", (3,))
-    return V[..., 3:] + _cross(V[..., :3], p)
+    return V[..., 3:] + _core.cross(V[..., :3], p)
 
 
 def wrench_from_force(force, point, couple=0.0) -> np.ndarray:
@@ -114,7 +113,7 @@ def wrench_from_force(force, point, couple=0.0) -> np.ndarray:
     f = as_array(force, "force", (3,))
     q = as_array(point, "point", (3,))
     c = as_array(np.broadcast_to(couple, np.shape(couple) or (3,)), "couple", (3,))
-    m = _cross(q, f) + c
+    m = _core.cross(q, f) + c
     return np.concatenate([m, f * np.ones_like(m)], axis=-1)
 
 
@@ -138,7 +137,7 @@ def transform_twist(T_ab, V_b) -> np.ndarray:
     """V_a = Ad_Tab V_b = (Rω, p × Rω + Rv)."""
     T = as_transform(T_ab, "T_ab")
     V = as_array(V_b, "V_b", (6,))
-    return _apply_adjoint(T[..., :3, :3], T[..., :3, 3], V)
+    return _core.apply_adjoint(T[..., :3, :3], T[..., :3, 3], V)
 
 
 def transform_wrench(T_ab, F_b) -> np.ndarray:
@@ -148,10 +147,10 @@ def transform_wrench(T_ab, F_b) -> np.ndarray:
     R, p = T[..., :3, :3], T[..., :3, 3]
     Rm = np.einsum("...ij,...j->...i", R, F[..., :3])
     Rf = np.einsum("...ij,...j->...i", R, F[..., 3:])
-    return np.concatenate([Rm + _cross(p, Rf), Rf], axis=-1)
+    return np.concatenate([Rm + _core.cross(p, Rf), Rf], axis=-1)
 
 
-def reciprocal_basis(screws, tol: float = 1e-9) -> np.ndarray:
+def reciprocal_basis(screws, tol: float = tolerances.SPAN) -> np.ndarray:
     """Rows F = (m, f) spanning every wrench reciprocal to all the given screws (k, 6):
     the null space of the screw matrix, so that reciprocal_product(S_i, F_j) = 0.
     Shape (6 - rank, 6); orthonormal rows."""
@@ -160,5 +159,4 @@ def reciprocal_basis(screws, tol: float = 1e-9) -> np.ndarray:
     if S.shape[0] == 0:
         return np.eye(6)
     _, sv, vt = np.linalg.svd(S)
-    rank = int((sv > tol * max(1.0, sv[0])).sum())
-    return vt[rank:].copy()
+    return vt[_core.rank(sv, tol) :].copy()

@@ -367,7 +367,7 @@ def test_prismatic_joint_robot(app, tab, tmp_path):
     d = drawn.arrows[1, 1] - drawn.arrows[1, 0]
     assert np.allclose(d / np.linalg.norm(d), [1, 0, 0], atol=TOL)
     # the box rides on the slide: it sits at the origin of the slide's link frame at θ
-    frame = p.robot.frames(p.theta)[1]
+    frame = p.robot.joint_frames_at(p.theta)[1]
     assert np.allclose(to_world(tab, kinds[1].name, np.zeros(3)), frame[:3, 3], atol=TOL)
 
 

@@ -68,7 +68,7 @@ class RandomChain:
             self.X.append(X)
             self.G.append(A.T @ _g_com(m, Ic) @ A)
         self.G = np.stack(self.G)
-        self.chain = sc.Chain(S, self.Mlist, self.G)
+        self.chain = sc.Robot.from_mr(S, self.Mlist, self.G)
 
     def link_poses(self, theta):
         """T_i(θ) = exp([S_1]θ_1)⋯exp([S_i]θ_i) M_{0,i} for i = 1..n, from fk_space."""
@@ -351,7 +351,7 @@ def test_pendulum_period():
     Mlist = np.stack([np.eye(4)] * 2)
     Mlist[0, 0, 3], Mlist[1, 0, 3] = L / 2, L / 2
     G = np.diag([0.0, m * L * L / 12, m * L * L / 12, m, m, m])
-    chain = sc.Chain([[0, 0, 1, 0, 0, 0]], Mlist, [G])
+    chain = sc.Robot.from_mr([[0, 0, 1, 0, 0, 0]], Mlist, [G])
     g = (0.0, -9.81, 0.0)
     period = 2 * np.pi * np.sqrt((m * L * L / 3) / (m * 9.81 * L / 2))
     dt = period / 400
@@ -393,7 +393,7 @@ def test_planar_3r_hand_computed_at_the_straight_pose():
 def test_planar_2r_centripetal_torque():
     """Second link of a 2R arm, first joint spinning at ω, second straight: τ_2 = 0; bent at 90°:
     τ_2 = m ω² (l1 · d2) sin 90° = ½ m l1 l2 ω² (the centripetal pull seen from joint 2)."""
-    chain = sc.Chain(
+    chain = sc.Robot.from_mr(
         [[0, 0, 1, 0, 0, 0], [0, 0, 1, 0, -1, 0]],
         [np.eye(4) + np.pad([[0, 0, 0, x]], ((0, 3), (0, 0))) for x in (0.5, 1.0, 0.5)],
         [np.diag([0, 1 / 12, 1 / 12, 1, 1, 1])] * 2,
@@ -413,7 +413,7 @@ def test_ur5_parameters():
     from conftest import UR5_M, UR5_S
 
     theta = np.random.default_rng(5).uniform(-np.pi, np.pi, (20, 6))
-    T = chain.frames(theta)[:, -1]
+    T = chain.com_frames_at(theta)[:, -1]
     T_ex = sc.fk_space(UR5_M, UR5_S, theta)
     assert np.abs(T[..., :3, 3] - T_ex[..., :3, 3]).max() < 2e-3
     assert np.abs(T[..., :3, :3] - T_ex[..., :3, :3]).max() < 1e-12
@@ -466,19 +466,19 @@ def test_bad_input():
     chain = sc.ur5_chain()
     G = chain.link_inertias
     with pytest.raises(ValueError, match="screws"):
-        sc.Chain(np.zeros((2, 5)), chain.link_frames[:3], G[:2])
-    with pytest.raises(ValueError, match="link_frames"):
-        sc.Chain(chain.screws, chain.link_frames[:6], G)
+        sc.Robot.from_mr(np.zeros((2, 5)), chain.mlist[:3], G[:2])
+    with pytest.raises(ValueError, match="mlist"):
+        sc.Robot.from_mr(chain.screws, chain.mlist[:6], G)
     with pytest.raises(ValueError, match="link_inertias"):
-        sc.Chain(chain.screws, chain.link_frames, G[:5])
+        sc.Robot.from_mr(chain.screws, chain.mlist, G[:5])
     bad = G.copy()
     bad[2, 0, 1] = 1.0
     with pytest.raises(ValueError, match=r"link_inertias\[2\] is not symmetric"):
-        sc.Chain(chain.screws, chain.link_frames, bad)
+        sc.Robot.from_mr(chain.screws, chain.mlist, bad)
     bad = G.copy()
     bad[1, 3, 3] = -1.0
     with pytest.raises(ValueError, match=r"link_inertias\[1\] is not positive"):
-        sc.Chain(chain.screws, chain.link_frames, bad)
+        sc.Robot.from_mr(chain.screws, chain.mlist, bad)
     with pytest.raises(ValueError, match="theta"):
         sc.inverse_dynamics(chain, np.zeros(5), np.zeros(6), np.zeros(6))
     with pytest.raises(ValueError, match="dtheta"):
@@ -487,7 +487,7 @@ def test_bad_input():
         sc.gravity_forces(chain, np.zeros(6), gravity=(0, 0))
     with pytest.raises(ValueError, match="f_tip"):
         sc.end_effector_forces(chain, np.zeros(6), np.zeros(3))
-    with pytest.raises(ValueError, match="chain"):
+    with pytest.raises(ValueError, match="robot"):
         sc.mass_matrix("ur5", np.zeros(6))
     with pytest.raises(ValueError, match="dt"):
         sc.simulate(chain, np.zeros(6), np.zeros(6), np.zeros(6), 0.0, 10)
@@ -497,7 +497,7 @@ def test_bad_input():
         sc.simulate(chain, np.zeros(6), np.zeros(6), lambda t, q, dq: np.zeros(5), 0.01, 2)
     # two joints on one axis and a first link with no inertia about it: M is singular, forward dynamics says so
     G = [np.diag([1, 1, 0, 1, 1, 1.0]), np.eye(6)]
-    twin = sc.Chain([[0, 0, 1, 0, 0, 0]] * 2, np.stack([np.eye(4)] * 3), G)
+    twin = sc.Robot.from_mr([[0, 0, 1, 0, 0, 0]] * 2, np.stack([np.eye(4)] * 3), G)
     with pytest.raises(ValueError, match="positive definite"):
         sc.forward_dynamics(twin, np.zeros(2), np.zeros(2), np.zeros(2))
 

@@ -49,7 +49,7 @@ def test_at_rest_each_link_wrench_is_minus_its_weight():
     chain = CHAINS["planar_3r"]
     th, g = np.array([0.4, -1.1, 0.7]), np.array([0.0, -9.81, 0.0])
     lw = sc.link_wrenches(chain, th, np.zeros(3), np.zeros(3), g)
-    T = chain.frames(th)[:3]
+    T = chain.com_frames_at(th)[:3]
     c = np.einsum("kij,kj->ki", T[:, :3, :3], chain.centers_of_mass) + T[:, :3, 3]
     weight = np.concatenate([np.cross(c, chain.masses[:, None] * g), chain.masses[:, None] * g], axis=1)
     np.testing.assert_allclose(lw.wrenches, -weight, atol=1e-12)
@@ -68,5 +68,5 @@ def test_in_free_fall_every_transmitted_wrench_is_reciprocal_to_its_joint():
 def test_bad_input_raises():
     with pytest.raises(ValueError, match="theta"):
         sc.link_wrenches(CHAINS["planar_3r"], [0.0, 0.0], np.zeros(3), np.zeros(3))
-    with pytest.raises(ValueError, match="chain"):
+    with pytest.raises(ValueError, match="robot"):
         sc.link_wrenches("arm", np.zeros(3), np.zeros(3), np.zeros(3))

@@ -94,7 +94,7 @@ def test_scaled_robot_is_the_same_arm_k_times_larger(q, k):
     T, Tk = ur5.fk(q), big.fk(q)
     np.testing.assert_allclose(Tk[:3, :3], T[:3, :3], atol=1e-9)
     np.testing.assert_allclose(Tk[:3, 3], k * T[:3, 3], atol=1e-9)
-    np.testing.assert_allclose(big.frames(q)[..., :3, 3], k * ur5.frames(q)[..., :3, 3], atol=1e-9)
+    np.testing.assert_allclose(big.joint_frames_at(q)[..., :3, 3], k * ur5.joint_frames_at(q)[..., :3, 3], atol=1e-9)
 
 
 def test_scaled_prismatic_joint_slides_k_times_further():

@@ -26,7 +26,7 @@ def test_configuration_frames_equal_robot_frames(name, data):
     theta = data.draw(configuration(robot))
     frames = config.configuration(robot, theta).frames
     assert frames.shape == (robot.dof + 1, 4, 4)
-    assert np.allclose(frames, robot.frames(theta), atol=1e-12)
+    assert np.allclose(frames, robot.joint_frames_at(theta), atol=1e-12)
     assert np.allclose(frames[-1], robot.fk(theta), atol=1e-12)
 
 
@@ -55,7 +55,7 @@ def test_zero_joint_robot_and_bad_shapes():
         joint_names=[],
         joint_types=[],
         limits=np.zeros((0, 2)),
-        link_frames=M[None],
+        joint_frames=M[None],
     )
     assert np.array_equal(config.configuration(fixed, np.zeros(0)).frames, M[None])
     robot = ROBOTS["ur5"]
@@ -74,7 +74,7 @@ def test_configuration_equals_the_separate_functions(name, data):
     theta = data.draw(configuration(robot))
     c = config.configuration(robot, theta)
     assert np.allclose(c.motions, sc.exp_se3(robot.screws * theta[:, None]), atol=1e-12)
-    assert np.allclose(c.frames, robot.frames(theta), atol=1e-12)
+    assert np.allclose(c.frames, robot.joint_frames_at(theta), atol=1e-12)
     assert np.allclose(c.T, robot.fk(theta), atol=1e-12)
     assert np.allclose(c.J_s, robot.jacobian(theta), atol=1e-12)
     assert np.allclose(c.singular_values, np.linalg.svd(robot.jacobian(theta), compute_uv=False), atol=1e-12)
@@ -82,7 +82,7 @@ def test_configuration_equals_the_separate_functions(name, data):
     P = np.eye(4)
     for k in range(robot.dof):
         P = P @ c.motions[k]
-        assert np.allclose(P @ robot.link_frames[k], c.frames[k], atol=1e-12)
+        assert np.allclose(P @ robot.joint_frames[k], c.frames[k], atol=1e-12)
     R, radii = c.ellipsoid
     J_tool = sc.jacobian_tool(robot.home, robot.screws, theta)
     J_v = J_tool[3:]
@@ -95,13 +95,13 @@ def test_configuration_equals_the_separate_functions(name, data):
 
 @pytest.mark.parametrize("name", sorted(ROBOTS))
 @given(data=st.data())
-def test_axis_points_follow_the_link_frames_onto_the_current_axes(name, data):
+def test_axis_points_follow_the_joint_frames_onto_the_current_axes(name, data):
     from screwcore import geometry
 
     robot = ROBOTS[name]
     theta = data.draw(configuration(robot))
     local = config.axis_points(robot)
-    frames = robot.frames(theta)
+    frames = robot.joint_frames_at(theta)
     J = robot.jacobian(theta)
     for i in range(robot.dof):
         q = frames[i, :3, :3] @ local[i] + frames[i, :3, 3]

@@ -164,7 +164,7 @@ def test_random_dh_tables_poe_equals_dh_product(tmp_path_factory, convention, ro
     np.testing.assert_allclose(robot.fk(theta), robot.reference_fk(theta), atol=1e-9)
     np.testing.assert_allclose(robot.home, robot.reference_fk(np.zeros(robot.dof)), atol=1e-12)
     # link frame i moves with joint i and sits on its axis: frames(θ)[i] origin stays on the moved axis
-    F = robot.frames(theta[0])
+    F = robot.joint_frames_at(theta[0])
     J = robot.jacobian(theta[0])
     for i, jt in enumerate(robot.joint_types):
         if jt == "revolute":
@@ -322,7 +322,7 @@ def test_mesh_poses_follow_yourdfpy_link_poses():
     robot = sc.load_robot(ARM3)
     model = yourdfpy.URDF.load(str(ARM3), build_scene_graph=True, load_meshes=False)
     for theta in random_configs(robot, 10):
-        F = robot.frames(theta)
+        F = robot.joint_frames_at(theta)
         model.update_cfg(dict(zip(robot.joint_names, theta)))
         for k, items in robot.meshes.items():
             for mesh, T in items:
@@ -423,5 +423,5 @@ def test_random_urdf_chains_poe_equals_yourdfpy(tmp_path_factory, specs, seed):
     assert robot.joint_types == ["prismatic" if jt == "prismatic" else "revolute" for jt, *_ in specs if jt != "fixed"]
     theta = np.random.default_rng(seed).uniform(-2, 2, (10, robot.dof))
     np.testing.assert_allclose(robot.fk(theta), robot.reference_fk(theta), atol=1e-9)
-    np.testing.assert_allclose(robot.frames(theta)[:, -1], robot.fk(theta), atol=1e-12)
+    np.testing.assert_allclose(robot.joint_frames_at(theta)[:, -1], robot.fk(theta), atol=1e-12)
     assert [f for f in sc.robots.lint(robot) if f.severity == "error"] == []

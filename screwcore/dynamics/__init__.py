@@ -1,6 +1,6 @@
-"""Dynamics in screw form: spatial inertia, the Newton–Euler equation, serial-chain dynamics, simulation."""
+"""Dynamics in screw form: spatial inertia, the Newton–Euler equation, serial-chain dynamics (of a Robot with
+inertias), simulation."""
 
-from .chain import Chain
 from .fixed_frame import LinkWrenches, link_wrenches
 from .inertia import body_wrench, coadjoint_bracket, momentum, spatial_inertia
 from .models import planar_3r_chain, ur5_chain
@@ -17,7 +17,6 @@ from .newton_euler import (
 from .simulation import Trajectory, simulate
 
 __all__ = [
-    "Chain",
     "LinkWrenches",
     "Trajectory",
     "body_wrench",

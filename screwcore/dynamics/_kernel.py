@@ -14,6 +14,8 @@ import math
 
 import numpy as np
 
+from .. import _core, tolerances
+
 
 class _Zero(float):
     """An exact, known zero: ZERO·x = ZERO, ZERO + x = x, at no arithmetic cost."""
@@ -201,7 +203,7 @@ def scale(c, x):
 
 def _snap(a: np.ndarray) -> np.ndarray:
     """a with rounding residue (|a_k| ≤ 1e-15·max(1, |a|)) set to exact zero."""
-    return np.where(np.abs(a) <= 1e-15 * max(1.0, np.abs(a).max(initial=0.0)), 0.0, a)
+    return np.where(np.abs(a) <= tolerances.MODEL_ZERO * max(1.0, np.abs(a).max(initial=0.0)), 0.0, a)
 
 
 class Model:
@@ -243,6 +245,45 @@ class Model:
             return self.tip
         e = [sdot(c, bases[i]) for c in self.coef[i]]
         return e[:9], e[9:]
+
+
+def _transform_coefficients(A: np.ndarray, M_back: np.ndarray) -> tuple[float, np.ndarray]:
+    """w = |ω| and C (12, 4) with [R | p] of exp(-[A]θ) M_back = C0 + C1 θ + C2 sin(wθ) + C3 cos(wθ).
+
+    For A = (ω, v), w > 0, K = [ω/w], u = v/w: exp(-[A]θ) has
+    R = (I + K²) - sin(wθ) K - cos(wθ) K²  and  p = K u - wθ (I + K²) u + sin(wθ) K² u - cos(wθ) K u;
+    for w = 0 (a translation): R = I, p = -v θ.
+    """
+    w_vec, v = A[:3], A[3:]
+    w = float(np.linalg.norm(w_vec))
+    I3 = np.eye(3)
+    if w == 0.0:
+        Rk = [I3, 0 * I3, 0 * I3, 0 * I3]
+        pk = [np.zeros(3), -v, np.zeros(3), np.zeros(3)]
+    else:
+        K = _core.skew(w_vec / w)
+        K2 = K @ K
+        u = v / w
+        Rk = [I3 + K2, 0 * I3, -K, -K2]
+        pk = [K @ u, -w * (u + K2 @ u), K2 @ u, -(K @ u)]
+    Rm, pm = M_back[:3, :3], M_back[:3, 3]
+    C = np.zeros((12, 4))
+    for j in range(4):
+        C[:9, j] = (Rk[j] @ Rm).reshape(9)
+        C[9:, j] = Rk[j] @ pm + pk[j]
+    return w, C
+
+
+def build_model(S: np.ndarray, com_frames: np.ndarray, G: np.ndarray) -> Model:
+    """The Model of a chain with space screws S (n, 6), centre-of-mass frames at home com_frames (n + 1, 4, 4)
+    (the last the end-effector) and inertias G (n, 6, 6) in those frames: A_i = Ad_{M_{0,i}⁻¹} S_i is joint i's
+    screw in frame {i}, and T_{i,i-1}(θ_i) = exp(-[A_i]θ_i) M_{i,i-1} with M_{i,i-1} = M_{0,i}⁻¹ M_{0,i-1}."""
+    n = S.shape[0]
+    inv = [_core.compose(*_core.inverse_rp(F[:3, :3], F[:3, 3])) for F in com_frames]
+    A = np.stack([_core.apply_adjoint(inv[i][:3, :3], inv[i][:3, 3], S[i]) for i in range(n)])
+    back = [inv[0]] + [inv[i] @ com_frames[i - 1] for i in range(1, n + 1)]  # M_{i,i-1}, and M_{n+1,n}
+    w, C = zip(*[_transform_coefficients(A[i], back[i]) for i in range(n)])
+    return Model(A, np.array(w), np.array(C), G, back[n])
 
 
 def functions(scalar: bool):
@@ -311,7 +352,7 @@ def cholesky_solve(M, b, sqrt):
     inv = [ZERO] * n
     for j in range(n):
         d = M[j][j] - dot(L[j][:j], L[j][:j])
-        if d is ZERO or np.any(np.asarray(d) <= 1e-12 * np.abs(np.asarray(M[j][j]))):
+        if d is ZERO or np.any(np.asarray(d) <= tolerances.MASS_MATRIX * np.abs(np.asarray(M[j][j]))):
             raise ValueError("the mass matrix is not positive definite at theta (a link inertia is singular)")
         L[j][j] = sqrt(d)
         inv[j] = 1.0 / L[j][j]

@@ -18,7 +18,7 @@ from ..kinematics import jacobian_space
 from ..screws import transform_wrench
 from ..se3 import ad, adjoint, inv_se3
 from .inertia import coadjoint_bracket
-from .newton_euler import GRAVITY, _check_chain
+from .newton_euler import GRAVITY, check_robot
 
 
 class LinkWrenches(NamedTuple):
@@ -33,11 +33,11 @@ class LinkWrenches(NamedTuple):
     torques: np.ndarray  # τ_j = S_j(θ)ᵀ F_j (..., n)
 
 
-def link_wrenches(chain, theta, dtheta, ddtheta, gravity=GRAVITY, f_tip=None) -> LinkWrenches:
+def link_wrenches(robot, theta, dtheta, ddtheta, gravity=GRAVITY, f_tip=None) -> LinkWrenches:
     """The fixed-frame Newton–Euler terms of every link (see the module docstring); torques equals
-    inverse_dynamics(chain, theta, dtheta, ddtheta, gravity, f_tip)."""
-    chain = _check_chain(chain)
-    n = chain.dof
+    inverse_dynamics(robot, theta, dtheta, ddtheta, gravity, f_tip)."""
+    robot = check_robot(robot)
+    n = robot.dof
     th = as_array(theta, "theta", (n,))
     dth = as_array(dtheta, "dtheta", (n,))
     ddth = as_array(ddtheta, "ddtheta", (n,))
@@ -46,11 +46,11 @@ def link_wrenches(chain, theta, dtheta, ddtheta, gravity=GRAVITY, f_tip=None) ->
     th = np.broadcast_to(th, shape + (n,))
     dth = np.broadcast_to(dth, shape + (n,))
     ddth = np.broadcast_to(ddth, shape + (n,))
-    S = np.swapaxes(jacobian_space(chain.screws, th), -1, -2)  # (..., n, 6)
-    frames = chain.frames(th)
+    S = np.swapaxes(jacobian_space(robot.screws, th), -1, -2)  # (..., n, 6)
+    frames = robot.com_frames_at(th)
     T_inv = inv_se3(frames[..., :n, :, :])
     Ad = adjoint(T_inv)
-    N = np.swapaxes(Ad, -1, -2) @ chain.link_inertias @ Ad
+    N = np.swapaxes(Ad, -1, -2) @ robot.link_inertias @ Ad
     base = np.concatenate(np.broadcast_arrays(np.zeros(shape + (3,)), -np.broadcast_to(g, shape + (3,))), -1)
     twists, accels = np.zeros(shape + (n, 6)), np.zeros(shape + (n, 6))
     s, ds = np.zeros(shape + (6,)), base

@@ -9,8 +9,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from .. import _core, tolerances
 from .._checks import as_array
-from ..so3 import _skew
 
 
 def spatial_inertia(mass, inertia_com, com=(0.0, 0.0, 0.0)) -> np.ndarray:
@@ -25,11 +25,13 @@ def spatial_inertia(mass, inertia_com, com=(0.0, 0.0, 0.0)) -> np.ndarray:
     c = as_array(com, "com", (3,))
     if np.any(m <= 0):
         raise ValueError(f"mass must be positive, got {m.min()}")
-    if np.abs(Ic - np.swapaxes(Ic, -1, -2)).max(initial=0.0) > 1e-9 * max(1.0, np.abs(Ic).max(initial=0.0)):
+    if np.abs(Ic - np.swapaxes(Ic, -1, -2)).max(initial=0.0) > tolerances.INERTIA * max(
+        1.0, np.abs(Ic).max(initial=0.0)
+    ):
         raise ValueError("inertia_com must be symmetric")
     shape = np.broadcast_shapes(m.shape, Ic.shape[:-2], c.shape[:-1])
     m = np.broadcast_to(m, shape)[..., None, None]
-    C = _skew(np.broadcast_to(c, shape + (3,)))
+    C = _core.skew(np.broadcast_to(c, shape + (3,)))
     Ct = np.swapaxes(C, -1, -2)
     out = np.zeros(shape + (6, 6))
     out[..., :3, :3] = Ic + m * (Ct @ C)

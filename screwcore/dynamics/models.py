@@ -1,10 +1,10 @@
-"""Two chains with inertia: Modern Robotics' UR5 and a planar 3R arm of uniform rods."""
+"""Two robots with inertias: Modern Robotics' UR5 and a planar 3R arm of uniform rods."""
 
 from __future__ import annotations
 
 import numpy as np
 
-from .chain import Chain
+from ..robots.model import Robot
 
 
 def _frame(R, p) -> np.ndarray:
@@ -14,7 +14,7 @@ def _frame(R, p) -> np.ndarray:
     return T
 
 
-def ur5_chain() -> Chain:
+def ur5_chain() -> Robot:
     """The UR5 with Modern Robotics' inertial parameters.
 
     Source: the UR5 model distributed with K. M. Lynch and F. C. Park, "Modern Robotics: Mechanics,
@@ -51,10 +51,10 @@ def ur5_chain() -> Chain:
         [0, 0, -1, -0.10915, 0.81725, 0],
         [0, 1, 0, 0.005491, 0, 0.81725],
     ]
-    return Chain(Slist, Mlist, Glist)
+    return Robot.from_mr(Slist, Mlist, Glist, name="UR5 (Modern Robotics' inertias)")
 
 
-def planar_3r_chain(length: float = 1.0, mass: float = 1.0) -> Chain:
+def planar_3r_chain(length: float = 1.0, mass: float = 1.0) -> Robot:
     """A planar 3R arm in the x–y plane, joints about z at x = 0, L, 2L, three uniform thin rods of
     length L and mass m along x (centre of mass at each rod's middle, I_c = diag(0, mL²/12, mL²/12)),
     end-effector frame at x = 3L. Its kinematics are those of assets/robots/planar_3r.yaml for L = 1.
@@ -66,4 +66,4 @@ def planar_3r_chain(length: float = 1.0, mass: float = 1.0) -> Chain:
     Mlist = [_frame(I3, (L / 2, 0, 0)), _frame(I3, (L, 0, 0)), _frame(I3, (L, 0, 0)), _frame(I3, (L / 2, 0, 0))]
     G = np.diag([0.0, m * L * L / 12, m * L * L / 12, m, m, m])
     Slist = [[0, 0, 1, 0, -i * L, 0] for i in range(3)]
-    return Chain(Slist, Mlist, [G, G, G])
+    return Robot.from_mr(Slist, Mlist, [G, G, G], name=f"planar 3R (L = {L:g} m, m = {m:g} kg)")

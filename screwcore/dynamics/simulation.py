@@ -1,4 +1,4 @@
-"""Time integration of a Chain's forward dynamics (classical 4th-order Runge–Kutta)."""
+"""Time integration of a Robot's forward dynamics (classical 4th-order Runge–Kutta)."""
 
 from __future__ import annotations
 
@@ -19,13 +19,13 @@ class Trajectory:
     dtheta: np.ndarray
 
 
-def simulate(chain, theta0, dtheta0, tau, dt, steps, gravity=ne.GRAVITY, f_tip=None) -> Trajectory:
+def simulate(robot, theta0, dtheta0, tau, dt, steps, gravity=ne.GRAVITY, f_tip=None) -> Trajectory:
     """Integrate θ̈ = forward_dynamics(θ, θ̇, τ) from (θ0, θ̇0) with RK4 steps of dt.
 
     tau: a constant (..., n) array, or a function tau(t, theta, dtheta) -> (..., n) evaluated at
     each Runge–Kutta stage. gravity and f_tip are held constant.
     """
-    n = ne._check_chain(chain).dof
+    n = ne.check_robot(robot).dof
     th = as_array(theta0, "theta0", (n,))
     dth = as_array(dtheta0, "dtheta0", (n,))
     dt = float(as_array(dt, "dt"))
@@ -50,7 +50,7 @@ def simulate(chain, theta0, dtheta0, tau, dt, steps, gravity=ne.GRAVITY, f_tip=N
     th, dth = np.broadcast_to(th, shape).copy(), np.broadcast_to(dth, shape).copy()
 
     def f(t, q, dq):
-        return dq, ne.forward_dynamics(chain, q, dq, torque(t, q, dq), g, ft)
+        return dq, ne.forward_dynamics(robot, q, dq, torque(t, q, dq), g, ft)
 
     ts = dt * np.arange(steps + 1)
     out_th, out_dth = np.empty((steps + 1,) + shape), np.empty((steps + 1,) + shape)

@@ -2,9 +2,10 @@
 lint says what is wrong with the screws; singularity_report explains a singular configuration."""
 
 from .example_data import example_robots
-from .lint import Finding, SingularityReport, lint, lint_robot, pose_error, reference_error, singularity_report
-from .loading import load_robot, robot_from_screws, shipped_robots
-from .model import Robot, RobotFileError
+from .lint import Finding, lint, lint_robot, pose_error, reference_error
+from .loading import load_robot, shipped_robots
+from .model import Robot, RobotFileError, robot_from_screws
+from .singularity import SingularityReport, singularity_report
 
 __all__ = [
     "Finding",

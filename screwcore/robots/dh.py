@@ -24,7 +24,9 @@ from pathlib import Path
 import numpy as np
 
 from .._checks import as_array
+from .lint import se3_problem
 from .model import Robot, RobotFileError, joint_screw
+from .parsing import joint_type, limits_entry, numbers
 
 CONVENTIONS = ("standard", "modified")
 JOINT_KEYS = {"name", "type", "a", "alpha", "d", "theta_offset", "theta", "offset", "limits"}
@@ -95,9 +97,9 @@ def dh_frames(table: DHTable, q) -> np.ndarray:
 
 
 def dh_to_poe(table: DHTable) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(S (n, 6), M (4, 4), link_frames (n + 1, 4, 4)) from the DH frames at q = 0.
+    """(S (n, 6), M (4, 4), joint_frames (n + 1, 4, 4)) from the DH frames at q = 0.
 
-    link_frames[i] is a frame fixed to link i with its origin on joint i's axis: Z_i itself for the
+    joint_frames[i] is a frame fixed to link i with its origin on joint i's axis: Z_i itself for the
     modified convention, Z_i · Rot_z(θ_i⁰) Trans_z(d_i⁰) (= F_i (Trans_x(a_i) Rot_x(α_i))⁻¹) for the standard one."""
     n = len(table.types)
     A = dh_joint_matrices(table, np.zeros(n))
@@ -119,9 +121,6 @@ def dh_to_poe(table: DHTable) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 def robot_from_dh(data: dict, path: Path) -> Robot:
     """A Robot from a mapping with a `dh` key; reference_fk is dh_fk of the same table."""
-    from .lint import se3_problem
-    from .loading import joint_type, limits_entry, numbers
-
     dh = data["dh"]
     if not isinstance(dh, dict):
         raise RobotFileError(f"{path}: dh: must be a mapping with 'convention' and 'joints'")
@@ -165,7 +164,7 @@ def robot_from_dh(data: dict, path: Path) -> Robot:
         joint_names=names,
         joint_types=types,
         limits=np.array(limits),
-        link_frames=frames,
+        joint_frames=frames,
         source=str(data.get("source", "")),
         path=str(path),
         warnings=warnings,
@@ -177,8 +176,6 @@ def robot_from_dh(data: dict, path: Path) -> Robot:
 
 
 def dh_tool(value, convention: str, path: Path) -> np.ndarray:
-    from .loading import numbers
-
     if value is None:
         return np.eye(4)
     if isinstance(value, dict):

@@ -7,15 +7,17 @@ and screw lists (YAML/JSON with `home`/`M` and `joints`, or `S`/`B` arrays). Nam
 
 from __future__ import annotations
 
-import json
 from importlib import resources
 from pathlib import Path
 
 import numpy as np
 
-from .model import Robot, RobotFileError, frames_on_axes
+from .. import _core
+from .dh import robot_from_dh
+from .lint import se3_problem
+from .model import Robot, RobotFileError, robot_from_screws
+from .parsing import home_matrix, joint_type, limits_entry, numbers, read_mapping
 
-JOINT_TYPES = ("revolute", "prismatic", "continuous")
 SUFFIXES = (".yaml", ".yml", ".json", ".urdf")
 
 
@@ -67,89 +69,12 @@ def load_robot(path_or_name, base_link: str | None = None, tip_link: str | None 
     return robot_from_mapping(data, path)
 
 
-def read_text(path: Path) -> str:
-    try:
-        return path.read_text(encoding="utf-8")
-    except UnicodeDecodeError as exc:
-        raise RobotFileError(f"{path}: not UTF-8 text (byte {exc.start})") from None
-    except OSError as exc:
-        raise RobotFileError(f"{path}: cannot read: {exc.strerror or exc}") from None
-
-
-def read_mapping(path: Path) -> dict:
-    text = read_text(path)
-    try:
-        if path.suffix.lower() == ".json":
-            data = json.loads(text)
-        else:
-            import yaml
-
-            data = yaml.safe_load(text)
-    except Exception as exc:  # the parsers' own errors carry line and column
-        msg = " ".join(str(exc).replace('in "<unicode string>", ', "").split())
-        raise RobotFileError(f"{path}: malformed {path.suffix[1:].upper()}: {msg}") from None
-    if not isinstance(data, dict):
-        raise RobotFileError(f"{path}: top level must be a mapping, got {type(data).__name__}")
-    return data
-
-
-def numbers(value, path: Path, where: str, shape: tuple[int, ...]) -> np.ndarray:
-    """Parse a nested list of numbers explicitly; bools and strings are refused."""
-
-    def walk(x, loc):
-        if isinstance(x, bool) or not isinstance(x, (int, float, list, tuple)):
-            raise RobotFileError(f"{path}: {loc}: expected a number, got {x!r}")
-        if isinstance(x, (list, tuple)):
-            return [walk(e, f"{loc}[{i}]") for i, e in enumerate(x)]
-        try:
-            return float(x)
-        except OverflowError:
-            raise RobotFileError(f"{path}: {loc}: number too large for a float") from None
-
-    try:
-        arr = np.asarray(walk(value, where), dtype=np.float64)
-    except ValueError as exc:  # ragged nesting
-        if isinstance(exc, RobotFileError):
-            raise
-        raise RobotFileError(f"{path}: {where}: rows of different lengths") from None
-    if arr.shape != shape:
-        raise RobotFileError(f"{path}: {where}: expected shape {shape}, got {arr.shape}")
-    if not np.isfinite(arr).all():
-        raise RobotFileError(f"{path}: {where}: contains a non-finite number")
-    return arr
-
-
-def limits_entry(value, path: Path, where: str) -> np.ndarray:
-    """[lower, upper] or null (unlimited: ±inf)."""
-    if value is None:
-        return np.array([-np.inf, np.inf])
-    return numbers(value, path, where, (2,))
-
-
-def joint_type(value, path: Path, where: str) -> tuple[str, bool]:
-    """(type, continuous) from a file's joint type: revolute, prismatic or continuous (revolute, unlimited)."""
-    if value not in JOINT_TYPES:
-        raise RobotFileError(f"{path}: {where}: unknown joint type {value!r} (use revolute, prismatic or continuous)")
-    return ("revolute", True) if value == "continuous" else (value, False)
-
-
 def robot_from_mapping(data: dict, path: Path) -> Robot:
     if "dh" in data:
-        from .dh import robot_from_dh
-
         return robot_from_dh(data, path)
     if "joints" in data or "S" in data or "B" in data:
         return screw_list(data, path)
     raise RobotFileError(f"{path}: no 'joints', 'S', 'B' or 'dh' key (a screw list needs 'home' and 'joints')")
-
-
-def home_matrix(data: dict, path: Path) -> tuple[np.ndarray, str]:
-    keys = [k for k in ("home", "M") if k in data]
-    if not keys:
-        raise RobotFileError(f"{path}: missing 'home' (the 4×4 end-effector pose M at θ = 0)")
-    if len(keys) == 2:
-        raise RobotFileError(f"{path}: give either 'home' or 'M', not both")
-    return numbers(data[keys[0]], path, keys[0], (4, 4)), keys[0]
 
 
 def screw_list(data: dict, path: Path) -> Robot:
@@ -173,11 +98,7 @@ def screw_list(data: dict, path: Path) -> Robot:
         raise RobotFileError(f"{path}: frame: must be 'space' or 'body', got {frame!r}")
     S = np.array(screws, dtype=np.float64).reshape(-1, 6)
     if frame == "body":
-        from ..se3 import _adjoint
-
-        S = S @ _adjoint(home[:3, :3], home[:3, 3]).T
-    from .lint import se3_problem
-
+        S = S @ _core.adjoint_matrix(home[:3, :3], home[:3, 3]).T
     problem = se3_problem(home)
     robot = robot_from_screws(
         S,
@@ -191,30 +112,6 @@ def screw_list(data: dict, path: Path) -> Robot:
     robot.source, robot.path = str(data.get("source", "")), str(path)
     robot.warnings = [f"{path}: {home_key}: {problem}"] if problem else []
     return robot
-
-
-def robot_from_screws(S, M, *, name="robot", joint_names=None, joint_types=None, limits=None, continuous=None) -> Robot:
-    """A Robot from space screws S (n, 6) and the home pose M (4, 4), as code holds them (Modern Robotics'
-    Slist is S.T). Defaults: joints named joint1…joint n, prismatic where ω_i = 0 (as screw_axis decides it)
-    and revolute otherwise, unlimited; link frames on the joint axes (frames_on_axes)."""
-    S = np.asarray(S, dtype=np.float64).reshape(-1, 6)
-    M = np.asarray(M, dtype=np.float64)
-    n = S.shape[0]
-    if joint_types is None:
-        from ..screws import ZERO_TOL  # the test screw_axis uses for ω = 0
-
-        w, whole = np.linalg.norm(S[:, :3], axis=1), np.linalg.norm(S, axis=1)
-        joint_types = ["prismatic" if a <= ZERO_TOL * b else "revolute" for a, b in zip(w, whole)]
-    return Robot(
-        name=str(name),
-        screws=S,
-        home=M,
-        joint_names=[f"joint{i + 1}" for i in range(n)] if joint_names is None else list(joint_names),
-        joint_types=list(joint_types),
-        limits=np.tile([-np.inf, np.inf], (n, 1)) if limits is None else limits,
-        link_frames=frames_on_axes(S, M),
-        continuous=continuous,
-    )
 
 
 def joints_list(joints, path: Path):

@@ -1,8 +1,8 @@
-"""Link geometry of a URDF as trimesh meshes placed on the Robot's link frames.
+"""Link geometry of a URDF as trimesh meshes placed on the Robot's joint frames.
 
 Each link hangs from the deepest chain joint above it (links off the chain are frozen at their home
 pose; links with no chain joint above them go on the base, key -1). A visual mesh's pose in its frame
-is T_frame_mesh = link_frames[i]⁻¹ · P_link · origin_visual, with P_link the link's home pose.
+is T_frame_mesh = joint_frames[i]⁻¹ · P_link · origin_visual, with P_link the link's home pose.
 `package://NAME/rest` is found by searching upward from the URDF for a directory NAME (or one whose
 package.xml names NAME); a mesh that cannot be found or read is drawn as the link's collision shape,
 or else a 5 cm box, with a warning.
@@ -112,7 +112,7 @@ def attach_meshes(robot, urdf: Path, links: dict, parent_joint: dict, poses: dic
     """Fill robot.meshes {frame index: [(Trimesh, T_frame_mesh)]} and add a warning per mesh not found."""
     index = {c: i for i, c in enumerate(chain_children)}
     cache: dict = {}
-    inv_frames = np.linalg.inv(robot.link_frames)
+    inv_frames = np.linalg.inv(robot.joint_frames)
     for name, link in links.items():
         n, key = name, -1
         while True:

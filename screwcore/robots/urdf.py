@@ -343,7 +343,7 @@ def robot_from_urdf(path: Path, base_link=None, tip_link=None, meshes=True) -> R
         joint_names=jnames,
         joint_types=jtypes,
         limits=np.array(limits, dtype=np.float64).reshape(-1, 2),
-        link_frames=np.array(frames),
+        joint_frames=np.array(frames),
         source=f"URDF {path.name}",
         path=str(path),
         warnings=warnings,
