@@ -89,15 +89,21 @@ class IKResult(NamedTuple):
     error: np.ndarray
 
 
-def _dls_step(J: np.ndarray, V: np.ndarray, lam2: np.ndarray) -> np.ndarray:
+def _dls_step(J: np.ndarray, V: np.ndarray, damping: float) -> np.ndarray:
     """δθ = Σ_i σ_i/(σ_i² + λ²) (u_iᵀV) v_i: the damped least-squares step (JᵀJ + λ²I)⁻¹JᵀV = Jᵀ(JJᵀ + λ²I)⁻¹V
     from the thin SVD J = U diag(σ) Vᵀ, defined for every rank and every n: directions with σ_i at rounding
-    level (≤ max(6, n)·ε·σ_max, numpy's pseudo-inverse cut) get no step even when λ has faded to 0."""
+    level (≤ max(6, n)·ε·σ_max, numpy's pseudo-inverse cut) get no step even when λ has faded to 0.
+
+    λ² = damping²·min(1, e) + 0.1·e² fades with e = |U Uᵀ V|, the part of the error twist that J can
+    reduce (Levenberg–Marquardt with λ² ∝ e², after Yamashita and Fukushima): large steps near a singular
+    start are damped, the last steps are Gauss–Newton's, also when the rest of V cannot be reached."""
     U, sv, Vt = np.linalg.svd(J, full_matrices=False)
-    cut = max(J.shape[-2:]) * np.finfo(np.float64).eps * sv[..., :1]
-    gain = np.where(sv > cut, sv / np.maximum(sv * sv + lam2[..., None], 1e-300), 0.0)
-    coeff = gain * np.einsum("...ji,...j->...i", U, V)
-    return np.einsum("...ij,...i->...j", Vt, coeff)
+    live = sv > max(J.shape[-2:]) * np.finfo(np.float64).eps * sv[..., :1]
+    c = np.where(live, np.einsum("...ji,...j->...i", U, V), 0.0)
+    e = np.sqrt(np.einsum("...i,...i->...", c, c))
+    lam2 = damping**2 * np.minimum(1.0, e) + 0.1 * e * e
+    gain = np.where(live, sv / np.maximum(sv * sv + lam2[..., None], 1e-300), 0.0)
+    return np.einsum("...ij,...i->...j", Vt, gain * c)
 
 
 def _ik(fk_twist, theta0, eomg, ev, max_iterations, damping, max_step, limits):
@@ -112,16 +118,12 @@ def _ik(fk_twist, theta0, eomg, ev, max_iterations, damping, max_step, limits):
         done = (wn <= eomg) & (vn <= ev)
         if done.all() or it == max_iterations:
             break
-        e = np.hypot(wn, vn)
-        lam2 = damping**2 * np.minimum(1.0, e) + 0.1 * e * e  # λ² fades with the error |V| (Levenberg–
-        # Marquardt with λ² ∝ |V|², after Yamashita and Fukushima): large steps near a singular start are
-        # damped, the last steps are Gauss–Newton's
-        step = _dls_step(J, V, lam2)
+        step = _dls_step(J, V, damping)
         if limits is not _NO_LIMITS:
             # a joint at a limit that the step pushes further out is held there, the others solve without it
             pinned = ((theta <= lower) & (step < 0)) | ((theta >= upper) & (step > 0))
             if pinned.any():
-                step = np.where(pinned, 0.0, _dls_step(np.where(pinned[..., None, :], 0.0, J), V, lam2))
+                step = np.where(pinned, 0.0, _dls_step(np.where(pinned[..., None, :], 0.0, J), V, damping))
         norm = np.linalg.norm(step, axis=-1, keepdims=True)
         step = step * np.minimum(1.0, max_step / np.maximum(norm, 1e-300))
         theta = np.clip(theta + np.where(done[..., None], 0.0, step), lower, upper)
@@ -165,7 +167,8 @@ def _ik_inputs(S, M, T_target, theta0, name, limits):
 
 def ik_space(S, M, T_target, theta0, eomg=1e-10, ev=1e-10, max_iterations=100, damping=1e-4, max_step=1.0, limits=None):
     """Damped least squares on θ ← θ + (J_sᵀJ_s + λ²I)⁻¹ J_sᵀ V_s with V_s = Ad_T log(T(θ)⁻¹ T_target),
-    λ² = damping²·min(1, |V|) + 0.1·|V|², each step at most max_step long (see _dls_step: any n, any rank).
+    λ² = damping²·min(1, e) + 0.1·e², e the part of |V| that J can reduce, each step at most max_step long
+    (see _dls_step: any n, any rank).
     limits: (lower, upper) or Robot.limits; θ stays inside them (joints at a bound are held there). A target
     that cannot be reached gives converged = False and the remaining error, after max_iterations."""
     S, M, T_target, theta0, limits = _ik_inputs(S, M, T_target, theta0, "S", limits)
@@ -180,7 +183,7 @@ def ik_space(S, M, T_target, theta0, eomg=1e-10, ev=1e-10, max_iterations=100, d
 
 def ik_body(B, M, T_target, theta0, eomg=1e-10, ev=1e-10, max_iterations=100, damping=1e-4, max_step=1.0, limits=None):
     """Damped least squares on θ ← θ + (J_bᵀJ_b + λ²I)⁻¹ J_bᵀ V_b with V_b = log(T(θ)⁻¹ T_target),
-    λ² = damping²·min(1, |V|) + 0.1·|V|², each step at most max_step long; limits as in ik_space."""
+    λ² as in ik_space, each step at most max_step long; limits as in ik_space."""
     B, M, T_target, theta0, limits = _ik_inputs(B, M, T_target, theta0, "B", limits)
 
     def fk_twist(theta):

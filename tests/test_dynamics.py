@@ -527,3 +527,34 @@ def test_agrees_with_the_modern_robotics_library(rc, data):
     np.testing.assert_allclose(
         sc.end_effector_forces(rc.chain, theta, f_tip), mr.EndEffectorForces(theta, f_tip, *args), atol=1e-10
     )
+
+
+# --- one robot model: kinematics always, inertias for dynamics ------------------------------------------
+
+
+@given(random_chains(max_joints=6), vec(6, math.pi))
+def test_robot_from_mr_holds_the_lists_and_poses_its_frames(rc, theta):
+    robot = rc.chain
+    theta = theta[: rc.n]
+    np.testing.assert_allclose(robot.mlist, rc.Mlist, atol=1e-12)
+    np.testing.assert_allclose(robot.link_inertias, rc.G, atol=0)
+    com = robot.com_frames_at(theta)
+    assert com.shape == (rc.n + 1, 4, 4)
+    for T, ref in zip(com[:-1], rc.link_poses(theta)):
+        np.testing.assert_allclose(T, ref, atol=1e-12)
+    np.testing.assert_allclose(com[-1], rc.end_effector(theta), atol=1e-12)
+    np.testing.assert_allclose(robot.joint_frames_at(theta)[-1], com[-1], atol=1e-12)
+    np.testing.assert_allclose(robot.fk(theta), rc.end_effector(theta), atol=1e-12)
+    assert robot.joint_types == ["prismatic" if not S[:3].any() else "revolute" for S in rc.S]
+
+
+def test_a_robot_without_inertias_says_what_dynamics_needs():
+    robot = sc.load_robot("ur5")
+    assert not robot.has_inertias
+    with pytest.raises(ValueError, match="no inertias"):
+        sc.inverse_dynamics(robot, np.zeros(6), np.zeros(6), np.zeros(6))
+    with pytest.raises(ValueError, match="no inertias"):
+        robot.com_frames_at(np.zeros(6))
+    with pytest.raises(ValueError, match="together"):
+        sc.Robot("x", robot.screws, robot.home, robot.joint_names, robot.joint_types, robot.limits,
+                 robot.joint_frames, link_inertias=sc.ur5_chain().link_inertias)  # fmt: skip

@@ -111,3 +111,55 @@ def test_axis_points_follow_the_joint_frames_onto_the_current_axes(name, data):
             assert np.allclose(q, origin, atol=1e-12)
         else:  # on the current axis, and the nearest such point to the frame origin
             assert np.allclose(q, geometry.nearest_axis_point(ax.point, ax.direction, origin), atol=1e-9)
+
+
+@pytest.mark.parametrize("name", sorted(ROBOTS))
+@given(data=st.data())
+def test_one_singular_verdict_for_every_readout(name, data):
+    """configuration, manipulability, singularity_report and is_singular say the same about one pose, and
+    J_b is Ad_{T⁻¹} J_s (= jacobian_body with the body screws)."""
+    from screwcore.robots import singularity_report
+
+    robot = ROBOTS[name]
+    theta = data.draw(configuration(robot))
+    if data.draw(st.booleans()):  # often exactly at a home-like pose, where shipped arms are singular
+        theta = np.where(np.arange(robot.dof) % 2 == 0, 0.0, theta)
+    c = config.configuration(robot, theta, body=True)
+    m = sc.manipulability(c.J_s)
+    report = singularity_report(robot, theta)
+    assert c.singular == bool(m.singular) == report.singular == bool(sc.kinematics.is_singular(c.J_s))
+    assert c.rank == int(m.rank) == report.rank
+    assert (c.condition == np.inf) == c.singular and (m.condition == np.inf) == c.singular
+    if not c.singular:
+        assert c.condition == pytest.approx(c.singular_values[0] / c.singular_values[-1])
+    assert np.allclose(c.J_b, sc.jacobian_body(robot.body_screws, theta), atol=1e-12)
+    assert config.configuration(robot, theta).J_b is None
+
+
+@given(st.integers(0, 2**32 - 1), st.integers(1, 8), st.integers(0, 7))
+def test_the_singular_rule_does_not_depend_on_column_lengths(seed, n, dependent):
+    """Scaling a column of J by any factor in [1e-6, 1e6] leaves the rank and the verdict alone; making a
+    column a combination of two others drops the rank by one exactly when J had full column rank."""
+    rng = np.random.default_rng(seed)
+    J = rng.normal(size=(6, n))
+    base = int(sc.kinematics.jacobian_rank(J))
+    assert base == min(6, n)
+    scaled = J * 10.0 ** rng.uniform(-6, 6, n)
+    assert int(sc.kinematics.jacobian_rank(scaled)) == base
+    if n >= 3:
+        k = dependent % n
+        others = [i for i in range(n) if i != k][:2]
+        J[:, k] = J[:, others] @ rng.uniform(0.5, 2.0, 2)
+        assert int(sc.kinematics.jacobian_rank(J)) == min(6, n - 1)
+        assert bool(sc.kinematics.is_singular(J)) == (n <= 6)
+
+
+def test_wrist_singularity_verdict_and_its_neighbourhood():
+    """The UR5 at θ5 = 0 (joints 2, 3, 4, 6 parallel) is singular for every readout; 1e-3 rad away it is not."""
+    robot = ROBOTS["ur5"]
+    theta = np.array([0.3, -0.5, 0.7, 0.2, 0.0, 1.1])
+    c = config.configuration(robot, theta)
+    assert c.singular and c.rank == 5 and c.condition == np.inf
+    theta[4] = 1e-3
+    c = config.configuration(robot, theta)
+    assert not c.singular and c.rank == 6 and np.isfinite(c.condition)

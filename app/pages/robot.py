@@ -16,12 +16,13 @@ import numpy as np
 
 import screwcore as sc
 from screwcore import geometry
+from screwcore.robots.configuration import Configuration, configuration
 
 from .. import viser_adapter
 from ..page import Page, register_page
 from ..panels.robot_debug import JacobianPart, LintPart, MeshesPart, ReferencePart, RobotMenuPart, ScrewEditorPart
-from ..primitives import ChainState, ChainView, MovingScrewAxisView, VelocityFieldView, formatting
-from ..primitives.chain import chain_state, robot_size
+from ..primitives import ChainView, MovingScrewAxisView, VelocityFieldView, formatting
+from ..primitives.chain import robot_size
 
 DEFAULT_RANGE = {"revolute": math.pi, "prismatic": 1.0}  # slider half-range for an unlimited joint
 
@@ -34,10 +35,10 @@ def slider_limits(robot: sc.Robot, i: int) -> tuple[float, float]:
 
 
 class RobotState:
-    """One θ, θ̇: the chain (ChainState), the end-effector twist V_s = J_s θ̇ (None when zero), and what the
-    parts computed (`parts[part] = ...`)."""
+    """One θ, θ̇: the robot there (screwcore's Configuration), the end-effector twist V_s = J_s θ̇ (None when
+    zero), and what the parts computed (`parts[part] = ...`)."""
 
-    def __init__(self, chain: ChainState, V_s: np.ndarray | None, field=None):
+    def __init__(self, chain: Configuration, V_s: np.ndarray | None, field=None):
         self.chain = chain
         self.V_s = V_s
         self.field = field  # VelocityFieldView.compute(...) when the field is shown; it has V_s's axis
@@ -101,7 +102,7 @@ class RobotPage(Page):
             self.notify(f"Loaded {params['upload']} with warnings", "  \n".join(self.robot.warnings[:4]), "yellow")
 
     def camera(self):
-        centre = self.robot.link_frames[:, :3, 3].mean(axis=0)
+        centre = self.robot.joint_frames[:, :3, 3].mean(axis=0)
         eye = centre + self.size * np.array([1.2, -1.9, 1.1])
         return tuple(eye), tuple(centre)
 
@@ -184,7 +185,7 @@ class RobotPage(Page):
 
     def compute(self) -> RobotState:
         """Everything from screwcore for the sliders' current values (draws nothing)."""
-        chain = chain_state(self.robot, self.theta, body=self.chain.mode == "body")
+        chain = configuration(self.robot, self.theta, body=self.chain.mode == "body")
         V = geometry.twist_from_rates(chain.J_s, self.rates)
         if not np.any(np.abs(V) > 1e-12):
             state = RobotState(chain, None)

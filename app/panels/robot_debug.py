@@ -226,7 +226,7 @@ class JacobianPart(Part):
         q = np.einsum("nij,nj->ni", c.frames[:n, :3, :3], self.axis_points) + c.frames[:n, :3, 3]
         if body:
             q = geometry.to_frame(c.T, q)
-        report = singularity_report_from_jacobian(self.robot, c.J_s, singular_values=c.singular_values)
+        report = singularity_report_from_jacobian(self.robot, c.J_s, singular_values=c.singular_values, rank=c.rank)
         return JacobianState(J=J, omega=J[:3].T.copy(), q=q, report=report)
 
     def draw(self, state) -> None:

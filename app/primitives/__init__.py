@@ -5,7 +5,7 @@ palette (colours), formatting (readout text), quaternions (wxyz of rotations), s
 """
 
 from .batched import ArrowsView, PointsView, PolylineView
-from .chain import ChainState, ChainView, chain_state
+from .chain import ChainView
 from .field import VelocityFieldView
 from .frame import FramesView, FrameView
 from .motion import ScrewMotionView
@@ -15,7 +15,6 @@ from .wrench import WrenchesView, WrenchView
 
 __all__ = [
     "ArrowsView",
-    "ChainState",
     "ChainView",
     "FrameView",
     "FramesView",
@@ -30,5 +29,4 @@ __all__ = [
     "VelocityFieldView",
     "WrenchView",
     "WrenchesView",
-    "chain_state",
 ]

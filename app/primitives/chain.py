@@ -2,82 +2,21 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-from functools import cached_property
-
 import numpy as np
 
 import screwcore as sc
 from screwcore import geometry
-from screwcore.robots.configuration import configuration, tool_jacobian
+from screwcore.robots.configuration import Configuration, configuration
 
 from .. import viser_adapter
 from . import palette, quaternions, shapes
 from .frame import FrameView
 from .screw_axis import ScrewAxisView
 
-SINGULAR_TOL = 1e-6  # σ_min below this fraction of σ_max: the joint screws are dependent
-
-
-@dataclass
-class ChainState:
-    """What screwcore computed for one θ (the readout shows these numbers)."""
-
-    theta: np.ndarray
-    motions: np.ndarray  # (n, 4, 4) exp([S_i]θ_i)
-    frames: np.ndarray  # (n + 1, 4, 4) link frames, the last the end-effector
-    T: np.ndarray  # fk_space
-    J_s: np.ndarray  # (6, n)
-    singular_values: np.ndarray  # of J_s, descending
-    ellipsoid: tuple[np.ndarray, np.ndarray]  # (R, radii) of the tool's linear-velocity ellipsoid
-    J_b: np.ndarray | None = None  # (6, n), computed when body=True
-
-    @cached_property
-    def axes(self) -> sc.ScrewAxis:
-        """screw_axis of the columns of J_s."""
-        return sc.screw_axis(self.J_s.T)
-
-    @cached_property
-    def screws(self) -> sc.Manipulability:
-        """manipulability(J_s): joint-screw dependence."""
-        return sc.manipulability(self.J_s)
-
-    @cached_property
-    def tool(self) -> sc.Manipulability:
-        """manipulability of jacobian_tool: the velocity ellipsoids at the tool."""
-        return sc.manipulability(tool_jacobian(self.J_s, self.T))
-
-    @property
-    def sigma_min(self) -> float:
-        return float(self.singular_values[-1]) if len(self.singular_values) else 0.0
-
-    @property
-    def condition(self) -> float:
-        """σ_max/σ_min, inf where manipulability() counts J_s as singular."""
-        sv = self.singular_values
-        if not len(sv):
-            return float("inf")
-        if sv[-1] <= max(self.J_s.shape) * np.finfo(np.float64).eps * sv[0]:
-            return float("inf")
-        return float(sv[0] / sv[-1])
-
-    @property
-    def singular(self) -> bool:
-        sv = self.singular_values
-        return not len(sv) or bool(sv[-1] <= SINGULAR_TOL * max(float(sv[0]), 1.0))
-
-
-def chain_state(robot: sc.Robot, theta, body: bool = True) -> ChainState:
-    """screwcore.robots.configuration(robot, θ); J_b too when body=True."""
-    theta = np.asarray(theta, dtype=float)
-    c = configuration(robot, theta)
-    J_b = sc.jacobian_body(robot.body_screws, theta) if body and robot.dof else None
-    return ChainState(theta, c.motions, c.frames, c.T, c.J_s, c.singular_values, c.ellipsoid, J_b)
-
 
 def robot_size(robot: sc.Robot) -> float:
     """A length for glyph sizes: the largest distance of a home link frame from the origin (≥ 0.2 m)."""
-    return max(float(np.linalg.norm(robot.link_frames[:, :3, 3], axis=-1).max(initial=0.0)), 0.2)
+    return max(float(np.linalg.norm(robot.joint_frames[:, :3, 3], axis=-1).max(initial=0.0)), 0.2)
 
 
 class ChainView:
@@ -120,7 +59,7 @@ class ChainView:
         for k in range(n):
             self.bodies.append(scene.add_frame(f"{self.bodies[-1].name}/b{k + 1}", show_axes=False))
         home_axes = sc.screw_axis(robot.screws) if n else None
-        anchors = robot.link_frames[:n, :3, 3]
+        anchors = robot.joint_frames[:n, :3, 3]
         self.joint_meshes = []
         self.screw_views: list[ScrewAxisView] = []
         self.names = list(robot.joint_names)
@@ -216,12 +155,12 @@ class ChainView:
         for view in self.screw_views:
             view.visible = bool(value)
 
-    def update(self, theta) -> ChainState:
-        state = chain_state(self.robot, theta, body=self.mode == "body")
-        self.draw(state)
-        return state
+    def update(self, theta) -> Configuration:
+        c = configuration(self.robot, theta, body=self.mode == "body")
+        self.draw(c)
+        return c
 
-    def draw(self, s: ChainState) -> None:
+    def draw(self, s: Configuration) -> None:
         points = np.concatenate([np.zeros((1, 3)), s.frames[:, :3, 3]], axis=0)
         middle, q_links, lengths = geometry.segment_poses(points[:-1], points[1:])
         r = np.where(lengths > 1e-9, self.radius, 0.0)  # a zero-length link is not drawn

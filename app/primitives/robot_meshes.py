@@ -28,7 +28,7 @@ class RobotMeshesView(Layer):
             if key < 0:
                 frame = scene.add_frame(f"{prefix}/{self.node(key)}", show_axes=False)
             else:
-                F = robot.link_frames[key] if key < n else robot.home
+                F = robot.joint_frames[key] if key < n else robot.home
                 frame = scene.add_frame(
                     f"{bodies[min(key + 1, n)].name}/mesh_{self.node(key)}",
                     show_axes=False,

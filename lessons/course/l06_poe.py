@@ -252,7 +252,7 @@ drawn {scale}× enlarged.
             d = m["drawn"]
             m["home"].update(d.home)
             m["chain"].ellipsoid_visible = False  # manipulability comes in lesson 9
-            m["home_screws"].update(sc.screw_axis(d.screws), anchors=d.link_frames[: d.dof, :3, 3])
+            m["home_screws"].update(sc.screw_axis(d.screws), anchors=d.joint_frames[: d.dof, :3, 3])
 
     def update(self):
         """Both arms are kept up to date (the hidden one too), so switching robots shows the current θ."""

@@ -9,12 +9,13 @@ import numpy as np
 import screwcore as sc
 from screwcore import geometry
 from screwcore.robots import singularity_report
+from screwcore.robots.configuration import configuration
 from screwlab.lessons import params as rp
 from screwlab.lessons.course._kinematics import QUARTERS, UR5_SCALE, angles_tex, planar_3r
 from screwlab.lessons.exercise import Exercise
 from screwlab.lessons.latexfmt import TWIST, num, vec
 from screwlab.lessons.lesson import Lesson
-from screwlab.primitives import ChainView, PolylineView, chain_state, palette, quaternions
+from screwlab.primitives import ChainView, PolylineView, palette, quaternions
 
 # The UR5's shoulder singularity with θ3 = −90°, θ4 = 0: the wrist point (where the axes of joints 5 and 6
 # meet) lies in the vertical plane through axis 1 parallel to axes 2–4, i.e. its x is 0 (θ1 = 0). With Modern
@@ -283,7 +284,7 @@ The UR5 is drawn {scale}× enlarged.
             ang.scale = tuple(float(x) for x in np.maximum(radii * ANGULAR_SCALE, 0.02))  # a flat one stays visible
             joints = state.frames[:-1, :3, 3]
             idx = report.dependent
-            size = 0.6 * float(np.abs(m["drawn"].link_frames[:, :3, 3]).max())
+            size = 0.6 * float(np.abs(m["drawn"].joint_frames[:, :3, 3]).max())
             if idx:
                 centre = geometry.nearest_axis_point(state.axes.point[idx], state.axes.direction[idx], joints[idx])
                 half = state.axes.direction[idx] * size
@@ -292,10 +293,10 @@ The UR5 is drawn {scale}× enlarged.
                 m["dependent"].update(np.zeros((1, 2, 3)), visible=False)
             if k != key:
                 continue
-            real = chain_state(robot, theta, body=False)  # the numbers: the real arm
+            real = configuration(robot, theta)  # the numbers: the real arm
             lin = np.sort(np.linalg.norm(real.tool.linear_axes, axis=-2))[::-1]
             angular = np.sort(np.linalg.norm(real.tool.angular_axes, axis=-2))[::-1]
-            sv = real.screws.singular_values
+            sv = real.singular_values
             dims = 2 if k == "planar 3R" else 3  # the planar arm's tool moves in its plane only
             cond = "\\infty" if math.isinf(real.condition) else num(real.condition, 1)
             self.show(

@@ -26,7 +26,7 @@ ANGLES = (0.0, 90.0, -90.0, 180.0, 60.0, -60.0, 120.0)
 SIZES = ((1.0, 1.0), (1.0, 2.0), (0.5, 2.0), (2.0, 1.0), (0.5, 4.0))  # (L, m) pairs with easy numbers
 
 
-def _arm(p) -> sc.Chain:
+def _arm(p) -> sc.Robot:
     return sc.planar_3r_chain(p["L"], p["m"])
 
 
@@ -69,8 +69,8 @@ class GravityTorque(Exercise):
         )
 
     def solution(self, p):
-        xc = _arm(p).frames(_rad(p))[:3, 0, 3]  # the rods' centres
-        xj = ROBOT.frames(_rad(p))[:3, 0, 3] * p["L"]  # the joints (ROBOT has L = 1; the arm scales with L)
+        xc = _arm(p).com_frames_at(_rad(p))[:3, 0, 3]  # the rods' centres
+        xj = ROBOT.joint_frames_at(_rad(p))[:3, 0, 3] * p["L"]  # the joints (ROBOT has L = 1; the arm scales with L)
         return (
             f"Rod centres at $x = {vec(xc)}$ m, joints at $x = {vec(xj)}$ m; "
             f"$\\tau_j = {num(p['m'] * G, 4)}\\sum_{{k\\ge j}} (x_{{c_k}} - x_j) = {vec(self.answer(p))}$ N·m."
@@ -263,9 +263,9 @@ what is left is a pure reaction, reciprocal to $S_j$. With damping a couple $\ta
         q, dq = self.q[k], self.dq[k]
         tau = self.torque(q, dq)
         state = self.view.update(q)
-        com_frames = CHAIN.frames(q)[:3]
+        com_frames = CHAIN.com_frames_at(q)[:3]
         self.coms.update(com_frames[:, :3, 3])
-        tips = ROBOT.frames(self.q[max(0, k - TRAIL + 1) : k + 1])[:, -1, :3, 3]
+        tips = ROBOT.joint_frames_at(self.q[max(0, k - TRAIL + 1) : k + 1])[:, -1, :3, 3]
         self.trail.update(np.concatenate([np.repeat(tips[:1], TRAIL - len(tips), axis=0), tips]))
 
         ddq = sc.forward_dynamics(CHAIN, q, dq, tau, GRAVITY)
