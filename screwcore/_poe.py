@@ -166,6 +166,8 @@ def poses(table: Screws, theta: np.ndarray, M: np.ndarray | None, body: bool) ->
     """exp([S_1]θ_1) ⋯ exp([S_n]θ_n), times M on the right (space) or left (body) when M is one (4, 4)."""
     n = table.S.shape[0]
     flat, parts = blocks(theta, n)
+    if n and flat.shape[0] >= TAPE_MIN and (M is None or M.ndim == 2):
+        return batch(table, flat, M, True, False, body)[0].reshape(theta.shape[:-1] + (4, 4))
     T = np.empty((flat.shape[0], 4, 4)) if len(parts) > 1 else None
     for b in parts:
         P = product(exps(table, flat[b], n)) if n else identity(flat[b].shape[:1])
@@ -177,18 +179,25 @@ def poses(table: Screws, theta: np.ndarray, M: np.ndarray | None, body: bool) ->
     return T.reshape(theta.shape[:-1] + (4, 4))
 
 
-def jacobian(table: Screws, theta: np.ndarray, T: np.ndarray | None = None, M=None) -> np.ndarray:
-    """(B, 6, n) columns Ad_{P_i} S_i, blockwise; also fills T (B, 4, 4) with the full product (times a
-    single M on the right, if given) when T is given."""
+def jacobian(table: Screws, theta: np.ndarray) -> np.ndarray:
+    """(B, 6, n) columns Ad_{P_i} S_i for theta (B, n)."""
+    return fk_jacobian(table, theta, None, want_T=False)[1]
+
+
+def fk_jacobian(table: Screws, theta: np.ndarray, M: np.ndarray | None, want_T: bool = True):
+    """(T (B, 4, 4) = P_n M (P_n when M is None), or None; J (B, 6, n)) for theta (B, n), n ≥ 1, blockwise."""
     n = table.S.shape[0]
     flat, parts = blocks(theta, n)
+    if flat.shape[0] >= TAPE_MIN:
+        return batch(table, flat, M, want_T, True)
     J = np.empty((flat.shape[0], 6, n))
+    T = np.empty((flat.shape[0], 4, 4)) if want_T else None
     for b in parts:
-        P = prefixes(exps(table, flat[b], n - 1 + (T is not None)), n + (T is not None))
+        P = prefixes(exps(table, flat[b], n - 1 + want_T), n + want_T)
         columns(table, P[:n], J[b])
-        if T is not None:
+        if want_T:
             T[b] = P[n] if M is None else (P[n].reshape(-1, 4) @ M).reshape(-1, 4, 4)
-    return J
+    return T, J
 
 
 def frame_poses(table: Screws, theta: np.ndarray, F: np.ndarray) -> np.ndarray:
@@ -202,3 +211,120 @@ def frame_poses(table: Screws, theta: np.ndarray, F: np.ndarray) -> np.ndarray:
         idx = list(range(1, k)) + [n]
         np.matmul(P[idx], F[:, None], out=out[b].transpose(1, 0, 2, 3))
     return out.reshape(theta.shape[:-1] + (k, 4, 4))
+
+
+# ---------------------------------------------------------------- large batches: the product as a tape
+#
+# The same product, written component by component (see _components) and recorded once per chain as a tape
+# (see _tape): exp([S_i]θ_i) = I + sin t·Y_i1 + (1 - cos t)·Y_i2 + t·Y_i3 with Y = ([Ŝ] - Y_i3, [Ŝ]², [Ŝ]³ + [Ŝ])
+# (Y_i3 = 0 for a revolute joint of pitch 0, the only term of a prismatic one), so a joint about a coordinate
+# axis costs a handful of products; the prefix P_i = P_{i-1} exp([S_i]θ_i) is kept as its rotation columns and
+# position; column i of J_s is (R ω_i, R v_i + p × R ω_i) of P_{i-1}. Blocks of TAPE_BLOCK configurations keep
+# the tape's work buffers in cache.
+
+TAPE_MIN = 384  # from this many configurations on, the tape is faster than the 4 × 4 products above
+TAPE_BLOCK = 16384  # at most this many per pass (equal blocks): the work buffers stay within a few MB
+_TAPES: dict = {}
+
+
+def _constants(a: np.ndarray) -> list:
+    from ._components import known_constants
+
+    a = np.where(np.abs(a) <= 1e-15 * max(1.0, float(np.abs(a).max(initial=0.0))), 0.0, a)
+    return known_constants(a.tolist())
+
+
+def _chain_program(table: Screws, M: np.ndarray | None, want_T: bool, want_J: bool, body: bool):
+    """The kernel to record: inputs (s_i, vers_i, t_i) per joint, outputs the 12 top entries of T (row-major,
+    T = P_n M, or M P_n when body) and/or the 6n entries of J (row-major (6, n))."""
+    from ._components import ONE, ZERO, cross_add, dot, sdot, sparse
+
+    n = table.S.shape[0]
+    X = table.X.reshape(n, 4, 4, 4)  # joint, term k, row, column
+    Y = np.stack([X[:, 1] - X[:, 3], X[:, 2], X[:, 3]], axis=1)  # coefficients of sin, vers, t
+    E = [[[sparse([ONE if r == c else ZERO] + _constants(Y[i, :, r, c])) for c in range(4)] for r in range(3)]
+         for i in range(n)]  # fmt: skip
+    W = [_constants(table.S[i, :3]) for i in range(n)]
+    V = [_constants(table.S[i, 3:]) for i in range(n)]
+    Mc = None if M is None else _constants(M[:3])
+
+    def kernel(inputs):
+        cols = [[ONE, ZERO, ZERO], [ZERO, ONE, ZERO], [ZERO, ZERO, ONE]]  # columns of R
+        p = [ZERO, ZERO, ZERO]
+        J = [[None] * n for _ in range(6)]
+        for i in range(n if want_T else n - 1):
+            rows = [[cols[0][r], cols[1][r], cols[2][r]] for r in range(3)]
+            if want_J:
+                Rw = [dot(rows[r], W[i]) for r in range(3)]
+                v = cross_add([dot(rows[r], V[i]) for r in range(3)], p, Rw)
+                for r in range(3):
+                    J[r][i], J[3 + r][i] = Rw[r], v[r]
+            basis = (ONE, *inputs[3 * i : 3 * i + 3])
+            seen: dict = {}
+            e = [[seen.setdefault(E[i][r][c], None) or seen.__setitem__(E[i][r][c], sdot(E[i][r][c], basis))
+                  or seen[E[i][r][c]] for c in range(4)] for r in range(3)]  # fmt: skip
+            new = [[dot(rows[r], [e[0][c], e[1][c], e[2][c]]) for r in range(3)] for c in range(3)]
+            p = [dot(rows[r], [e[0][3], e[1][3], e[2][3]]) + p[r] for r in range(3)]
+            cols = new
+        if want_J and not want_T:  # the last column comes from P_{n-1}, which the loop stopped at
+            rows = [[cols[0][r], cols[1][r], cols[2][r]] for r in range(3)]
+            Rw = [dot(rows[r], W[n - 1]) for r in range(3)]
+            v = cross_add([dot(rows[r], V[n - 1]) for r in range(3)], p, Rw)
+            for r in range(3):
+                J[r][n - 1], J[3 + r][n - 1] = Rw[r], v[r]
+        out = []
+        if want_T:
+            P = [[cols[0][r], cols[1][r], cols[2][r], p[r]] for r in range(3)]
+            if Mc is None:
+                out += [x for row in P for x in row]
+            elif body:  # M P: rows of M times columns of P (P's last row is (0, 0, 0, 1))
+                for r in range(3):
+                    for c in range(4):
+                        x = dot(Mc[r][:3], [P[0][c], P[1][c], P[2][c]])
+                        out.append(x + Mc[r][3] if c == 3 else x)
+            else:
+                for r in range(3):
+                    for c in range(4):
+                        x = dot(P[r][:3], [Mc[0][c], Mc[1][c], Mc[2][c]])
+                        out.append(x + P[r][3] if c == 3 else x)
+        if want_J:
+            out += [x for row in J for x in row]
+        return out
+
+    return kernel
+
+
+def _tape(table: Screws, M, want_T: bool, want_J: bool, body: bool = False):
+    from ._tape import record
+
+    key = (id(table), None if M is None else M.tobytes(), want_T, want_J, body)
+    tape = _TAPES.get(key)
+    if tape is None or tape[0] is not table:
+        if len(_TAPES) >= TABLES_MAX:
+            _TAPES.clear()
+        n = table.S.shape[0]
+        tape = _TAPES[key] = (table, record(_chain_program(table, M, want_T, want_J, body), 3 * n))
+    return tape[1]
+
+
+def batch(table: Screws, theta: np.ndarray, M: np.ndarray | None, want_T: bool, want_J: bool, body: bool = False):
+    """(T (B, 4, 4) or None, J (B, 6, n) or None) for theta (B, n), B ≥ TAPE_MIN, by the chain's tape."""
+    n = table.S.shape[0]
+    tape = _tape(table, M, want_T, want_J, body)
+    B = theta.shape[0]
+    T = np.empty((B, 4, 4)) if want_T else None
+    J = np.empty((B, 6, n)) if want_J else None
+    if want_T:
+        T[:, 3, :3], T[:, 3, 3] = 0.0, 1.0
+    t_all = np.ascontiguousarray(theta.T) * table.scale[:, None]  # (n, B)
+    size = -(-B // -(-B // TAPE_BLOCK))  # equal blocks: fewer sizes of work buffers to keep
+    for start in range(0, B, size):
+        b = slice(start, min(start + size, B))
+        t = t_all[:, b]
+        s, vers = _core.sin_versin(t)
+        out = tape.run([x for i in range(n) for x in (s[i], vers[i], t[i])])
+        if want_T:
+            T[b].reshape(-1, 16)[:, :12] = out[:12].T
+        if want_J:
+            J[b].reshape(-1, 6 * n)[:] = out[12 * want_T :].T
+    return T, J

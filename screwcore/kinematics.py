@@ -62,12 +62,9 @@ def fk_jacobian_space(M, S, theta) -> tuple[np.ndarray, np.ndarray]:
     batch = theta.shape[:-1]
     if n == 0:
         return _poe.identity(batch) @ M, np.zeros(batch + (6, 0))
-    T = np.empty((int(np.prod(batch)), 4, 4))
-    if M.ndim == 2:
-        J = _poe.jacobian(table, theta, T, M)
-        return T.reshape(batch + (4, 4)), J.reshape(batch + (6, n))
-    J = _poe.jacobian(table, theta, T)
-    return T.reshape(batch + (4, 4)) @ M, J.reshape(batch + (6, n))
+    T, J = _poe.fk_jacobian(table, theta, M if M.ndim == 2 else None)
+    T, J = T.reshape(batch + (4, 4)), J.reshape(batch + (6, n))
+    return (T, J) if M.ndim == 2 else (T @ M, J)
 
 
 def jacobian_tool(M, S, theta) -> np.ndarray:

@@ -7,7 +7,7 @@ import math
 import modern_robotics as mr
 import numpy as np
 import pytest
-from hypothesis import example, given
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 from scipy.linalg import expm
 from screw_strategies import robots, twists, vec
@@ -320,3 +320,32 @@ def test_bad_input_raises_value_error_naming_the_argument(call, words):
         call()
     for word in words:
         assert word in str(info.value)
+
+
+@given(robots(max_joints=9), st.integers(0, 2**32 - 1))
+@settings(max_examples=25)
+def test_large_batches_of_any_chain_equal_one_configuration_at_a_time(robot, seed):
+    """From _poe.TAPE_MIN configurations on, the product runs as a recorded tape: the same numbers as the 4 × 4
+    products of small batches, for revolute, prismatic and helical joints, space and body forms."""
+    from screwcore import _poe
+
+    M, S, _ = robot
+    rng = np.random.default_rng(seed)
+    N = _poe.TAPE_MIN + int(rng.integers(0, 50))
+    theta = rng.uniform(-math.pi, math.pi, (N, len(S)))
+    B = body_screws(M, S)
+    T, J = sc.fk_jacobian_space(M, S, theta)
+    Ts, Js, Tb, Jb = (
+        sc.fk_space(M, S, theta),
+        sc.jacobian_space(S, theta),
+        sc.fk_body(M, B, theta),
+        sc.jacobian_body(B, theta),
+    )
+    np.testing.assert_array_equal(Ts, T)
+    np.testing.assert_array_equal(Js, J)
+    for k in rng.choice(N, 12, replace=False):
+        np.testing.assert_allclose(T[k], poe(M, S, theta[k]), atol=1e-11)
+        np.testing.assert_allclose(J[k], sc.jacobian_space(S, theta[k]), atol=1e-12)
+        np.testing.assert_allclose(Tb[k], sc.fk_body(M, B, theta[k]), atol=1e-12)
+        np.testing.assert_allclose(Jb[k], sc.jacobian_body(B, theta[k]), atol=1e-12)
+    assert np.all(T[:, 3] == (0, 0, 0, 1))

@@ -18,6 +18,8 @@ import math
 
 import numpy as np
 
+from .. import _components as C
+from .. import _tape
 from .._checks import as_array
 from . import _kernel as K
 
@@ -45,10 +47,14 @@ def _model(robot) -> K.Model:
 
 
 def _evaluate(robot, kernel, out_shape: tuple[int, ...], **inputs):
-    """Run kernel(model, scalar, **components) over the broadcast batch of the inputs.
+    """Run kernel(model, sqrt, bases, **components) over the broadcast batch of the inputs.
 
-    inputs: name -> (value or None, trailing length). Each input is split into its components
-    (arrays of shape (N,), or Python floats for an unbatched input such as a constant gravity).
+    inputs: name -> (value or None, trailing length); "theta" becomes the kernel's `bases` (see Model.bases).
+    Each input is split into its components: Python floats for one configuration at a time (at most
+    FLOAT_LOOP_MAX of them) and for an unbatched input such as a constant gravity, arrays of shape (N,)
+    otherwise. On arrays, a kernel without branches on values (all but forward dynamics) is recorded once
+    per robot and pattern of inputs as a tape and replayed in blocks (see _tape): 1.3–1.8 times faster than
+    running the kernel on the arrays directly, from 3 configurations to 10,000.
     """
     k = _model(robot)
     arrays = {name: None if v is None else as_array(v, name, (m,)) for name, (v, m) in inputs.items()}
@@ -57,23 +63,34 @@ def _evaluate(robot, kernel, out_shape: tuple[int, ...], **inputs):
     args = {}
     for name, a in arrays.items():
         if a is None:
-            args[name] = [K.ZERO] * inputs[name][1]
+            args[name] = [C.ZERO] * inputs[name][1]
         elif a.ndim == 1:
-            args[name] = K.known_constants(a.tolist())
+            args[name] = C.known_constants(a.tolist())
     if N <= FLOAT_LOOP_MAX:
         rows = []
         for j in range(N):
             for name, a in arrays.items():
                 if a is not None and a.ndim > 1:
                     args[name] = np.broadcast_to(a, batch + a.shape[-1:]).reshape(N, -1)[j].tolist()
-            rows.append(kernel(k, True, **args))
+            theta = args.pop("theta")
+            rows.append(kernel(k, math.sqrt, k.bases(theta, math.sin, math.cos), **args))
+            args["theta"] = theta
         return np.array(rows, dtype=np.float64).reshape(batch + out_shape)
     for name, a in arrays.items():
         if a is not None and a.ndim > 1:
-            flat = np.broadcast_to(a, batch + a.shape[-1:]).reshape(N, -1)
-            args[name] = [flat[:, j] for j in range(flat.shape[1])]  # strided views: no copy
-    out = kernel(k, False, **args)
+            rows = np.ascontiguousarray(np.broadcast_to(a, batch + a.shape[-1:]).reshape(N, -1).T)
+            args[name] = list(rows)  # contiguous components
+    bases = k.bases(args.pop("theta"), np.sin, np.cos)
     result = np.empty((N,) + out_shape)
+    if kernel in _TAPED:
+        tape, values = _tape_for(k, kernel, bases, args)
+        flat = result.reshape(N, -1)
+        size = -(-N // -(-N // TAPE_BLOCK))
+        for start in range(0, N, size):
+            b = slice(start, min(start + size, N))
+            flat[b] = tape.run([v[b] for v in values]).T
+        return result.reshape(batch + out_shape)
+    out = kernel(k, np.sqrt, bases, **args)
     for idx in np.ndindex(*out_shape):
         c = out
         for i in idx:
@@ -82,9 +99,39 @@ def _evaluate(robot, kernel, out_shape: tuple[int, ...], **inputs):
     return result.reshape(batch + out_shape)
 
 
-def _bases(k, scalar, theta):
-    sin, cos, _ = K.functions(scalar)
-    return k.bases(theta, sin, cos)
+TAPE_BLOCK = 16384  # at most this many configurations per pass (equal blocks)
+
+
+def _flatten(x) -> list:
+    return [c for item in x for c in _flatten(item)] if isinstance(x, list | tuple) else [x]
+
+
+def _tape_for(k, kernel, bases, args):
+    """(the tape of kernel for this robot and pattern of inputs, the array components it reads): every array
+    component of bases and args becomes an input; the constants (ZERO, ONE, numbers) are part of the pattern."""
+    values, pattern = [], []
+
+    def mark(x):
+        if isinstance(x, np.ndarray):
+            values.append(x)
+            pattern.append(None)
+            return len(values) - 1
+        pattern.append(x)
+        return x
+
+    shape_b = [[mark(x) for x in row] for row in bases]
+    shape_a = {name: [mark(x) for x in comps] for name, comps in args.items()}
+    key = (kernel, tuple((type(p).__name__, p) for p in pattern), tuple(shape_a))
+    tape = k.tapes.get(key)
+    if tape is None:
+
+        def symbolic(inputs):
+            b = [tuple(inputs[x] if type(x) is int else x for x in row) for row in shape_b]
+            a = {name: [inputs[x] if type(x) is int else x for x in comps] for name, comps in shape_a.items()}
+            return _flatten(kernel(k, None, b, **a))
+
+        tape = k.tapes[key] = _tape.record(symbolic, len(values))
+    return tape, values
 
 
 def _rnea(robot, theta, dtheta=None, ddtheta=None, gravity=None, f_tip=None) -> np.ndarray:
@@ -94,23 +141,26 @@ def _rnea(robot, theta, dtheta=None, ddtheta=None, gravity=None, f_tip=None) -> 
     return _evaluate(robot, _id_kernel, (n,), theta=(theta, n), **inputs)
 
 
-def _id_kernel(k, scalar, theta, dtheta, ddtheta, gravity, f_tip):
-    return K.rnea(k, _bases(k, scalar, theta), dtheta, ddtheta, gravity, f_tip)
+def _id_kernel(k, sqrt, bases, dtheta, ddtheta, gravity, f_tip):
+    return K.rnea(k, bases, dtheta, ddtheta, gravity, f_tip)
 
 
-def _mass_kernel(k, scalar, theta):
-    return K.mass_matrix(k, _bases(k, scalar, theta))
+def _mass_kernel(k, sqrt, bases):
+    return K.mass_matrix(k, bases)
 
 
-def _fd_kernel(k, scalar, theta, dtheta, tau, gravity, f_tip):
-    T = _bases(k, scalar, theta)
-    h = K.rnea(k, T, dtheta, [K.ZERO] * k.n, gravity, f_tip)
-    return K.cholesky_solve(K.mass_matrix(k, T), [t - x for t, x in zip(tau, h)], K.functions(scalar)[2])
+def _fd_kernel(k, sqrt, bases, dtheta, tau, gravity, f_tip):
+    h = K.rnea(k, bases, dtheta, [C.ZERO] * k.n, gravity, f_tip)
+    return K.cholesky_solve(K.mass_matrix(k, bases), [t - x for t, x in zip(tau, h)], sqrt)
 
 
-def _ke_kernel(k, scalar, theta, dtheta):
-    M = K.mass_matrix(k, _bases(k, scalar, theta))
-    return [0.5 * K.dot(dtheta, [K.dot(row, dtheta) for row in M])]
+def _ke_kernel(k, sqrt, bases, dtheta):
+    M = K.mass_matrix(k, bases)
+    return [0.5 * C.dot(dtheta, [C.dot(row, dtheta) for row in M])]
+
+
+_TAPED = (_id_kernel, _mass_kernel, _ke_kernel)  # kernels without branches on values (forward dynamics checks
+# its pivots), which can therefore be recorded as a tape
 
 
 def inverse_dynamics(robot, theta, dtheta, ddtheta, gravity=GRAVITY, f_tip=None) -> np.ndarray:
