@@ -4,7 +4,8 @@ A component kernel (see _components) spends most of its time, on a batch, decidi
 products vanish (ZERO, ONE) and calling numpy. For one robot those decisions are always the same, so the
 kernel is run once on symbols (Sym): every product and sum that survives is recorded as one numpy ufunc
 call. The tape is then replayed on each block of a batch with preallocated work buffers, reused from call to
-call (register allocation by last use, so a buffer is recycled as soon as its value is dead): no Python
+call (register allocation by last use, so a buffer is recycled as soon as its value is dead; an operation
+repeated on the same operands is recorded once): no Python
 decisions, no fresh allocations (and their page faults), and a working set of a few hundred kilobytes that
 stays in cache.
 
@@ -72,13 +73,17 @@ class _Recorder:
         self.n_inputs = n_inputs
         self.ops: list[tuple] = []  # (ufunc, out register, a, b): a, b registers (int) or Python floats
         self.count = n_inputs
+        self.known: dict[tuple, Sym] = {}  # (ufunc, a, b) -> its value: a repeated operation is recorded once
 
     def op(self, f, a, b) -> Sym:
         a = a.reg if isinstance(a, Sym) else float(a)
         b = b.reg if isinstance(b, Sym) else float(b)
-        out = Sym(self, self.count)
-        self.count += 1
-        self.ops.append((f, out.reg, a, b))
+        key = (f, a, b) if f not in (_MUL, _ADD) or repr(a) <= repr(b) else (f, b, a)  # a·b = b·a, a + b = b + a
+        out = self.known.get(key)
+        if out is None:
+            out = self.known[key] = Sym(self, self.count)
+            self.count += 1
+            self.ops.append((f, out.reg, a, b))
         return out
 
 
