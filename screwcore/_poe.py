@@ -16,7 +16,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from . import _core
+from . import _core, tolerances
 from ._checks import as_array
 
 
@@ -230,7 +230,7 @@ _TAPES: dict = {}
 def _constants(a: np.ndarray) -> list:
     from ._components import known_constants
 
-    a = np.where(np.abs(a) <= 1e-15 * max(1.0, float(np.abs(a).max(initial=0.0))), 0.0, a)
+    a = np.where(np.abs(a) <= tolerances.MODEL_ZERO * max(1.0, float(np.abs(a).max(initial=0.0))), 0.0, a)
     return known_constants(a.tolist())
 
 

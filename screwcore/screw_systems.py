@@ -178,7 +178,7 @@ def cylindroid_screws(cyl: Cylindroid, phi) -> PencilScrews:
 
 def _unit(V: np.ndarray) -> np.ndarray:
     nw = np.linalg.norm(V[:3])
-    return V / (nw if nw > 1e-9 * np.linalg.norm(V) else np.linalg.norm(V))
+    return V / (nw if nw > tolerances.SPAN * np.linalg.norm(V) else np.linalg.norm(V))
 
 
 def classify_screws(screws, tol: float = tolerances.SPAN) -> ScrewSystemClass:
@@ -214,5 +214,11 @@ def classify_screws(screws, tol: float = tolerances.SPAN) -> ScrewSystemClass:
     w = V1[:3]
     h1 = float(w @ V1[3:])
     along = abs(w @ t)
-    kind = "parallel pencil" if along <= 1e-7 else "coaxial screws" if along >= 1 - 1e-9 else "parallel screws"
+    kind = (
+        "parallel pencil"
+        if along <= tolerances.SPAN_ROTATION
+        else "coaxial screws"
+        if along >= 1 - tolerances.SPAN
+        else "parallel screws"
+    )
     return ScrewSystemClass(2, kind, np.stack([V1, np.concatenate([np.zeros(3), t])]), np.array([h1, inf]))

@@ -558,3 +558,24 @@ def test_a_robot_without_inertias_says_what_dynamics_needs():
     with pytest.raises(ValueError, match="together"):
         sc.Robot("x", robot.screws, robot.home, robot.joint_names, robot.joint_types, robot.limits,
                  robot.joint_frames, link_inertias=sc.ur5_chain().link_inertias)  # fmt: skip
+
+
+@given(random_chains(max_joints=6), st.integers(0, 2**32 - 1), st.sampled_from(["none", "one", "batch"]))
+@settings(max_examples=30)
+def test_batches_run_as_tapes_agree_with_one_configuration_at_a_time(rc, seed, inputs):
+    """Batches of 3 or more run the kernels as recorded tapes, a separate recording per pattern of inputs
+    (which are zero, constant or batched); single configurations run them on floats."""
+    rng = np.random.default_rng(seed)
+    N = int(rng.integers(3, 9))
+    th, dth, ddth = rng.uniform(-3, 3, (3, N, rc.n))
+    g = {"none": (0.0, 0.0, 0.0), "one": rng.normal(size=3), "batch": rng.normal(size=(N, 3))}[inputs]
+    ft = {"none": None, "one": rng.normal(size=6), "batch": rng.normal(size=(N, 6))}[inputs]
+    tau = sc.inverse_dynamics(rc.chain, th, dth, ddth, g, ft)
+    M = sc.mass_matrix(rc.chain, th)
+    ke = sc.kinetic_energy(rc.chain, th, dth)
+    for k in range(N):
+        gk = g[k] if inputs == "batch" else g
+        fk = ft[k] if inputs == "batch" else ft
+        np.testing.assert_allclose(tau[k], sc.inverse_dynamics(rc.chain, th[k], dth[k], ddth[k], gk, fk), atol=1e-9)
+        np.testing.assert_allclose(M[k], sc.mass_matrix(rc.chain, th[k]), atol=1e-10)
+        assert ke[k] == pytest.approx(0.5 * dth[k] @ M[k] @ dth[k], rel=1e-9, abs=1e-12)

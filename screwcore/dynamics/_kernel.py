@@ -1,11 +1,10 @@
-"""Component-wise Newton–Euler kernels.
+"""Component-wise Newton–Euler kernels: recursive Newton–Euler, the mass matrix, a Cholesky solve, and the
+constants of a chain they run on (Model, build_model).
 
-Every quantity is a list of components. A component is a float64 array of shape (N,) (one entry per
-configuration of the batch) or a Python float: the same code runs on a whole batch at once or, for
-small batches, on plain floats one configuration at a time. The zeros of the model (in a joint
-screw, an inertia, a transform, a zero gravity or velocity) are the constant ZERO, which makes
-products with it vanish and sums skip it at no cost, and its ones are ONE, which multiplies for free:
-that is where the speed comes from.
+Every quantity is a list of components (see screwcore._components): Python floats for one configuration,
+arrays of shape (N,) for a batch, or symbols when newton_euler records a kernel as a tape (screwcore._tape).
+The zeros and ones of the model are the constants ZERO and ONE, so a kernel does only the arithmetic a
+particular robot needs.
 """
 
 from __future__ import annotations
@@ -13,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from .. import _core, tolerances
-from .._components import (  # noqa: F401  (the component arithmetic the kernels below are written in)
+from .._components import (
     ONE,
     ZERO,
     ZEROS6,
@@ -21,14 +20,9 @@ from .._components import (  # noqa: F401  (the component arithmetic the kernels
     add_lie_bracket,
     adjoint,
     adjoint_t,
-    cross,
-    cross_add,
-    cross_sub,
     dot,
     known_constants,
     matvec,
-    rot,
-    rot_t,
     scale,
     sdot,
     sparse,

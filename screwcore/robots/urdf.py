@@ -16,6 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .. import tolerances
 from .model import Robot, RobotFileError, joint_screw
 
 MOVABLE = ("revolute", "continuous", "prismatic")
@@ -153,7 +154,7 @@ class Parser:
             ends.append(link)
         axis_el = el.find("axis")
         axis = self.floats(axis_el, "xyz", 3, "1 0 0", owner) if axis_el is not None else np.array([1.0, 0, 0])
-        if jt in MOVABLE and np.linalg.norm(axis) < 1e-12:
+        if jt in MOVABLE and np.linalg.norm(axis) < tolerances.ZERO_ROTATION:
             self.fail(axis_el, f"{owner}: <axis xyz> is zero")
         lo, hi = -np.inf, np.inf
         lim = el.find("limit")
@@ -321,7 +322,7 @@ def robot_from_urdf(path: Path, base_link=None, tip_link=None, meshes=True) -> R
             continue
         P = to_base @ poses[j.child]
         norm = np.linalg.norm(j.axis)
-        if abs(norm - 1) > 1e-6:
+        if abs(norm - 1) > tolerances.LINT:
             warnings.append(f"{path}: line {j.line}: joint {j.name!r}: axis {j.axis} is not unit; normalized")
         w = P[:3, :3] @ (j.axis / norm)
         p = P[:3, 3]
