@@ -9,6 +9,8 @@ particular robot needs.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from .. import _core, tolerances
@@ -56,17 +58,16 @@ class Model:
         self.tip = (known_constants(tip[:3, :3].reshape(9).tolist()), known_constants(tip[:3, 3].tolist()))  # T_{n+1,n}
         self.tapes: dict = {}  # recorded kernels (see newton_euler._tape_for), by kernel and pattern of inputs
 
-    def bases(self, theta, sin, cos):
-        """[(1, θ_i, sin(w_i θ_i), cos(w_i θ_i))]: all that T_{i,i-1}(θ_i) depends on."""
-        out = []
-        for i in range(self.n):
-            w = self.w[i]
-            if w == 0.0:
-                out.append((ONE, theta[i], ZERO, ZERO))
-            else:
-                x = theta[i] if w == 1.0 else w * theta[i]
-                out.append((ONE, theta[i], sin(x), cos(x)))
-        return out
+    def bases(self, theta):
+        """[(1, θ_i, sin(w_i θ_i), cos(w_i θ_i))]: all that T_{i,i-1}(θ_i) depends on, for θ as Python floats
+        or as an array (n, N) (its rows the components; the sines and cosines of all joints in one call)."""
+        if isinstance(theta, np.ndarray):
+            s, vers = _core.sin_versin(theta * np.array(self.w)[:, None])
+            sin, cos = list(s), list(1.0 - vers)
+        else:
+            sin = [math.sin(w * t) for w, t in zip(self.w, theta)]
+            cos = [math.cos(w * t) for w, t in zip(self.w, theta)]
+        return [(ONE, t, ZERO, ZERO) if w == 0.0 else (ONE, t, s, c) for w, t, s, c in zip(self.w, theta, sin, cos)]
 
     def transform(self, i: int, bases):
         """T_{i,i-1}(θ_i) as (R, p) component lists: link i's frame from the one before it

@@ -73,14 +73,15 @@ def _evaluate(robot, kernel, out_shape: tuple[int, ...], **inputs):
                 if a is not None and a.ndim > 1:
                     args[name] = np.broadcast_to(a, batch + a.shape[-1:]).reshape(N, -1)[j].tolist()
             theta = args.pop("theta")
-            rows.append(kernel(k, math.sqrt, k.bases(theta, math.sin, math.cos), **args))
+            rows.append(kernel(k, math.sqrt, k.bases(theta), **args))
             args["theta"] = theta
         return np.array(rows, dtype=np.float64).reshape(batch + out_shape)
     for name, a in arrays.items():
         if a is not None and a.ndim > 1:
             rows = np.ascontiguousarray(np.broadcast_to(a, batch + a.shape[-1:]).reshape(N, -1).T)
-            args[name] = list(rows)  # contiguous components
-    bases = k.bases(args.pop("theta"), np.sin, np.cos)
+            args[name] = rows if name == "theta" else list(rows)  # contiguous components
+    theta = args.pop("theta")
+    bases = k.bases(theta if isinstance(theta, np.ndarray) else np.array(theta)[:, None].repeat(N, 1))
     result = np.empty((N,) + out_shape)
     if kernel in _TAPED:
         tape, values = _tape_for(k, kernel, bases, args)
