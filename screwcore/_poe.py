@@ -223,7 +223,7 @@ def frame_poses(table: Screws, theta: np.ndarray, F: np.ndarray) -> np.ndarray:
 # the tape's work buffers in cache.
 
 TAPE_MIN = 384  # from this many configurations on, the tape is faster than the 4 × 4 products above
-TAPE_BLOCK = 16384  # at most this many per pass (equal blocks): the work buffers stay within a few MB
+TAPE_BLOCK = 2048  # at most this many per pass (equal blocks): the work buffers (≈ 90 rows) stay in L2 (2 MiB)
 _TAPES: dict = {}
 
 

@@ -100,7 +100,7 @@ def _evaluate(robot, kernel, out_shape: tuple[int, ...], **inputs):
     return result.reshape(batch + out_shape)
 
 
-TAPE_BLOCK = 16384  # at most this many configurations per pass (equal blocks)
+TAPE_BLOCK = 8192  # at most this many configurations per pass (equal blocks; medians under load were best from 5000)
 
 
 def _flatten(x) -> list:
