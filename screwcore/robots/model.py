@@ -82,6 +82,8 @@ class Robot:
             raise ValueError(f"robot {self.name!r}: give link_inertias and com_frames together")
         if self.link_inertias is not None:
             self.link_inertias, self.com_frames = _checked_inertias(self.screws, self.link_inertias, self.com_frames)
+            self.screws = self.screws.copy()  # read-only like the inertias: dynamics keeps constants built from them
+            self.screws.flags.writeable = False
 
     @classmethod
     def from_mr(cls, screws, mlist, glist, name: str = "chain", joint_names=None, limits=None, **fields) -> Robot:
