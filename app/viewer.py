@@ -672,7 +672,7 @@ class Viewer:
         if theta is not None:
             theta = check.theta(theta, model.dof)
         handle = self._add("robot", name, lambda node: RobotHandle(self, node, model, theta))
-        centre = model.link_frames[:, :3, 3].mean(axis=0)
+        centre = model.joint_frames[:, :3, 3].mean(axis=0)
         self.server.initial_camera.look_at = tuple(centre)
         self.server.initial_camera.position = tuple(centre + robot_size(model) * np.array([1.2, -1.9, 1.1]))
         return handle

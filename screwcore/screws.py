@@ -123,7 +123,7 @@ def force_couple(F, point) -> tuple[np.ndarray, np.ndarray]:
     F = as_array(F, "F", (6,))
     q = as_array(point, "point", (3,))
     m, f = np.broadcast_arrays(F[..., :3], F[..., 3:])
-    return f.copy(), m - _cross(q, f)
+    return f.copy(), m - _core.cross(q, f)
 
 
 def reciprocal_product(V, F):

@@ -219,7 +219,7 @@ def test_robot_from_screws_is_the_screw_list_a_file_would_give(tmp_path):
     from_file = sc.load_robot(write(tmp_path, "r.yaml", data))
     assert robot.joint_types == from_file.joint_types == ["revolute", "revolute", "prismatic"]
     assert robot.joint_names == from_file.joint_names and np.isinf(robot.limits).all()
-    np.testing.assert_array_equal(robot.link_frames, from_file.link_frames)
+    np.testing.assert_array_equal(robot.joint_frames, from_file.joint_frames)
     theta = random_configs(robot, 5)
     np.testing.assert_allclose(robot.fk(theta), sc.fk_space(M, S, theta), atol=1e-12)
 

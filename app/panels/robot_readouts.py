@@ -80,7 +80,8 @@ def screw_label(name: str, omega, q, mark: str = "") -> str:
 
 
 def chain_text(robot, state) -> str:
-    """A robot at one θ (a ChainState): its joints, θ, the tool position, σ_min(J_s) and the condition number."""
+    """A robot at one θ (a screwcore Configuration): its joints, θ, the tool position, σ_min(J_s) and the
+    condition number."""
     kinds = ", ".join(sorted(set(robot.joint_types)))
     lines = [
         f"**{robot.name}**: {robot.dof} joints ({kinds})",

@@ -102,10 +102,8 @@ class Robot:
         com = [Ml[0]]
         for Mi in Ml[1:]:
             com.append(com[-1] @ Mi)
-        return robot_from_screws(
-            S, com[-1], name=name, joint_names=joint_names, limits=limits, link_inertias=glist, com_frames=np.stack(com),
-            **fields,
-        )  # fmt: skip
+        inertias = dict(link_inertias=glist, com_frames=np.stack(com))
+        return robot_from_screws(S, com[-1], name=name, joint_names=joint_names, limits=limits, **inertias, **fields)
 
     @property
     def dof(self) -> int:
