@@ -57,9 +57,5 @@ rounding residue and are made exact zeros, so that the dynamics kernel skips the
 FIELD_ZERO = 1e-9
 """A helical field's points moving slower than this fraction of the fastest are on the axis: not drawn."""
 
-DIRECTION = 1e-9
-"""A segment whose direction is within this of −z gets the explicit half turn (the shortest-arc formula
-divides by 1 + ẑ·u there)."""
-
 REAL_PART = 1e-12
 """A dual quaternion whose real part is shorter than this is not a rigid motion."""
