@@ -78,11 +78,11 @@ def table():
 PEER_N = 10_000
 PEER_LOOP = {"pinocchio": 2000, "Modern Robotics": 50}
 PEER_ROUNDS = 15
+WHAT = "inverse dynamics, UR5 (Modern Robotics' inertias)"
 PEER_TARGET = 2.0  # pinocchio's rnea loop / screwcore batched inverse_dynamics, medians, at N = 10,000
 
 
 def peer_table():
-    import os
 
     import modern_robotics as mr
 
@@ -115,25 +115,9 @@ def peer_table():
             mr.InverseDynamics(theta[i], dtheta[i], ddtheta[i], g, f_tip, Mlist, Glist, Slist)
 
     calls["Modern Robotics InverseDynamics"] = (modern_robotics, k)
-    t = peers.interleaved({k: c for k, (c, _) in calls.items()}, PEER_ROUNDS, {k: n for k, (_, n) in calls.items()})
-    ours = t["screwcore inverse_dynamics"]
-    rows = []
-    for name, (med, best) in t.items():
-        ratio_med = med / ours[0]
-        verdict = ""
-        if name == "pinocchio rnea":
-            verdict = f"≥ {PEER_TARGET:g}×: {'met' if ratio_med >= PEER_TARGET else 'NOT met'}"
-        how = "batched" if name.startswith("screwcore") else "loop"
-        rows.append([name, how, med * 1e6, best * 1e6, ratio_med, best / ours[1], verdict])
-    if pin is None:
-        rows.append(["pinocchio (not installed: pip install 'screwlab[bench]')", "", "", "", "", "", ""])
-    title = (
-        f"inverse dynamics against the peers, UR5 (Modern Robotics' inertias), N = {PEER_N:,}: CPU µs per "
-        f"configuration, median of {PEER_ROUNDS} interleaved rounds (best beside it); ratio = that row / "
-        f"screwcore (load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores)"
-    )
-    header = ["call", "how", "median µs", "best µs", "ratio (median)", "ratio (best)", "target"]
-    return title, header, rows
+    t = peers.interleaved(calls, PEER_ROUNDS)
+    rows = peers.ratio_rows(t, "screwcore inverse_dynamics", "pinocchio rnea" if pin else None, PEER_TARGET)
+    return peers.title(WHAT, PEER_N, PEER_ROUNDS, "screwcore inverse_dynamics"), peers.HEADER, rows
 
 
 def tables():

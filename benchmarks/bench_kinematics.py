@@ -93,6 +93,7 @@ def table():
 PEER_N = 10_000  # screwcore's batch; the loops of the peers run over the first PEER_LOOP of its configurations
 PEER_LOOP = {"pinocchio": 2000, "Modern Robotics": 100}
 PEER_ROUNDS = 15
+WHAT = "fk + space Jacobian, UR5"
 PEER_TARGET = 2.0  # pinocchio's loop / screwcore batched, medians, for fk + J at N = 10,000
 
 
@@ -146,36 +147,11 @@ def peer_table():
     robot = sc.load_robot("ur5")
     theta = np.random.default_rng(1).uniform(-np.pi, np.pi, (PEER_N, robot.dof))
     calls = _peer_calls(robot, theta)
-    t = peers.interleaved({k: c for k, (c, _) in calls.items()}, PEER_ROUNDS, {k: n for k, (_, n) in calls.items()})
-    ours = t["screwcore fk_jacobian_space"]
+    t = peers.interleaved(calls, PEER_ROUNDS)
     pins = [k for k in t if k.startswith("pinocchio")]
-    best_pin = min(pins, key=lambda k: t[k][0]) if pins else None
-    rows = []
-    for k, (med, best) in t.items():
-        ratio_med, ratio_best = med / ours[0], best / ours[1]
-        verdict = ""
-        if k == best_pin:
-            verdict = f"≥ {PEER_TARGET:g}× (faster pinocchio call): {'met' if ratio_med >= PEER_TARGET else 'NOT met'}"
-        rows.append(
-            [
-                k,
-                "batched" if k.startswith("screwcore") else "loop",
-                med * 1e6,
-                best * 1e6,
-                ratio_med,
-                ratio_best,
-                verdict,
-            ]
-        )
-    if best_pin is None:
-        rows.append(["pinocchio (not installed: pip install 'screwlab[bench]')", "", "", "", "", "", ""])
-    title = (
-        f"fk + space Jacobian against the peers, UR5, N = {PEER_N:,}: CPU µs per configuration, median of "
-        f"{PEER_ROUNDS} interleaved rounds (best beside it); ratio = that row / screwcore fk_jacobian_space "
-        f"(load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores)"
-    )
-    header = ["call", "how", "median µs", "best µs", "ratio (median)", "ratio (best)", "target"]
-    return title, header, rows
+    faster = min(pins, key=lambda k: t[k][0]) if pins else None  # the faster of the two pinocchio loops
+    rows = peers.ratio_rows(t, "screwcore fk_jacobian_space", faster, PEER_TARGET)
+    return peers.title(WHAT, PEER_N, PEER_ROUNDS, "screwcore fk_jacobian_space"), peers.HEADER, rows
 
 
 def tables():

@@ -30,18 +30,28 @@ def pinocchio():
     return pin
 
 
-def interleaved(fns: dict, rounds: int, per: dict) -> dict:
-    """{name: (median s, best s)} per unit of work: fns[name]() does per[name] units (configurations)."""
+def interleaved(calls: dict, rounds: int) -> dict:
+    """{name: (median s, best s)} per configuration for calls {name: (fn, configurations one fn() does)}."""
     clock = time.process_time
-    for fn in fns.values():
+    for fn, _ in calls.values():
         fn()  # warm up (caches, first-call set-up)
-    times = {k: [] for k in fns}
+    times = {k: [] for k in calls}
     for _ in range(rounds):
-        for k, fn in fns.items():
+        for k, (fn, per) in calls.items():
             start = clock()
             fn()
-            times[k].append((clock() - start) / per[k])
+            times[k].append((clock() - start) / per)
     return {k: (statistics.median(t), min(t)) for k, t in times.items()}
+
+
+def title(what: str, n: int, rounds: int, ours: str) -> str:
+    import os
+
+    return (
+        f"{what} against the peers, N = {n:,}: CPU µs per configuration, median of {rounds} interleaved rounds "
+        f"(best beside it); ratio = that row / {ours} (load average {os.getloadavg()[0]:.1f} on "
+        f"{os.cpu_count()} cores)"
+    )
 
 
 def _joint_frames(robot, near) -> list[np.ndarray]:
@@ -99,3 +109,21 @@ def check_pinocchio_dynamics(robot, model, state) -> None:
     theta, dtheta, ddtheta = state
     tau = pin.rnea(model, model.createData(), theta, dtheta, ddtheta)
     assert np.allclose(tau, sc.inverse_dynamics(robot, theta, dtheta, ddtheta), atol=1e-8), "pinocchio's rnea differs"
+
+
+HEADER = ["call", "how", "median µs", "best µs", "ratio (median)", "ratio (best)", "target"]
+
+
+def ratio_rows(times: dict, ours: str, judged: str | None, target: float) -> list[list]:
+    """Table rows from interleaved() times: µs per configuration, each row's ratio to `ours` (median over
+    median, best over best) and, on row `judged` (the faster pinocchio call), whether ratio ≥ target."""
+    base = times[ours]
+    rows = []
+    for name, (med, best) in times.items():
+        ratio = med / base[0]
+        verdict = f"≥ {target:g}×: {'met' if ratio >= target else 'NOT met'}" if name == judged else ""
+        how = "batched" if name.startswith("screwcore") else "loop"
+        rows.append([name, how, med * 1e6, best * 1e6, ratio, best / base[1], verdict])
+    if judged is None:
+        rows.append(["pinocchio (not installed: pip install 'screwlab[bench]')", "", "", "", "", "", ""])
+    return rows
