@@ -75,7 +75,57 @@ def table():
     return title, header, rows
 
 
+PEER_N = 10_000
+PEER_LOOP = {"pinocchio": 2000, "Modern Robotics": 50}
+PEER_ROUNDS = 15
+WHAT = "inverse dynamics, UR5 (Modern Robotics' inertias)"
+PEER_TARGET = 2.0  # pinocchio's rnea loop / screwcore batched inverse_dynamics, medians, at N = 10,000
+
+
+def peer_table():
+
+    import modern_robotics as mr
+
+    from benchmarks import peers
+
+    robot = sc.ur5_chain()
+    rng = np.random.default_rng(2)
+    theta = rng.uniform(-np.pi, np.pi, (PEER_N, robot.dof))
+    dtheta, ddtheta = rng.normal(size=(2, PEER_N, robot.dof))
+    calls = {"screwcore inverse_dynamics": (lambda: sc.inverse_dynamics(robot, theta, dtheta, ddtheta), PEER_N)}
+    pin = peers.pinocchio()
+    if pin is not None:
+        model, _ = peers.pinocchio_model(robot)
+        peers.check_pinocchio_dynamics(robot, model, (theta[0], dtheta[0], ddtheta[0]))
+        data = model.createData()
+        k = PEER_LOOP["pinocchio"]
+        few = list(zip(theta[:k], dtheta[:k], ddtheta[:k]))
+
+        def rnea():
+            for q, v, a in few:
+                pin.rnea(model, data, q, v, a)
+
+        calls["pinocchio rnea"] = (rnea, k)
+    Slist, Mlist, Glist = robot.screws.T, list(robot.mlist), list(robot.link_inertias)
+    k = PEER_LOOP["Modern Robotics"]
+    g, f_tip = np.array([0.0, 0.0, -9.81]), np.zeros(6)
+
+    def modern_robotics():
+        for i in range(k):
+            mr.InverseDynamics(theta[i], dtheta[i], ddtheta[i], g, f_tip, Mlist, Glist, Slist)
+
+    calls["Modern Robotics InverseDynamics"] = (modern_robotics, k)
+    t = peers.interleaved(calls, PEER_ROUNDS)
+    rows = peers.ratio_rows(t, "screwcore inverse_dynamics", "pinocchio rnea" if pin else None, PEER_TARGET)
+    return peers.title(WHAT, PEER_N, PEER_ROUNDS, "screwcore inverse_dynamics"), peers.HEADER, rows
+
+
+def tables():
+    return [table(), peer_table()]
+
+
 if __name__ == "__main__":
     from benchmarks.__main__ import format_table
 
-    print(format_table(*table()))
+    for t in tables():
+        print(format_table(*t), end="\n\n")

@@ -1,207 +1,45 @@
-"""Component-wise Newton–Euler kernels.
+"""Component-wise Newton–Euler kernels: recursive Newton–Euler, the mass matrix, a Cholesky solve, and the
+constants of a chain they run on (Model, build_model).
 
-Every quantity is a list of components. A component is a float64 array of shape (N,) (one entry per
-configuration of the batch) or a Python float: the same code runs on a whole batch at once or, for
-small batches, on plain floats one configuration at a time. The zeros of the model (in a joint
-screw, an inertia, a transform, a zero gravity or velocity) are the constant ZERO, which makes
-products with it vanish and sums skip it at no cost, and its ones are ONE, which multiplies for free:
-that is where the speed comes from.
+Every quantity is a list of components (see screwcore._components): Python floats for one configuration,
+arrays of shape (N,) for a batch, or symbols when newton_euler records a kernel as a tape (screwcore._tape).
+The zeros and ones of the model are the constants ZERO and ONE, so a kernel does only the arithmetic a
+particular robot needs.
 """
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
-
-class _Zero(float):
-    """An exact, known zero: ZERO·x = ZERO, ZERO + x = x, at no arithmetic cost."""
-
-    __array_ufunc__ = None  # numpy arrays defer to the methods below
-
-    def __new__(cls):
-        return super().__new__(cls, 0.0)
-
-    def __mul__(self, other):
-        return self
-
-    __rmul__ = __truediv__ = __mul__
-
-    def __add__(self, other):
-        return other
-
-    __radd__ = __rsub__ = __add__
-
-    def __sub__(self, other):
-        return -other
-
-    def __neg__(self):
-        return self
-
-    def __repr__(self):
-        return "ZERO"
+from .. import _core, tolerances
+from .._components import (
+    ONE,
+    ZERO,
+    ZEROS6,
+    add_coadjoint_bracket,
+    add_lie_bracket,
+    adjoint,
+    adjoint_t,
+    dot,
+    known_constants,
+    matvec,
+    scale,
+    sdot,
+    sparse,
+    vadd,
+)
 
 
-class _One(float):
-    """An exact, known one: ONE·x = x at no arithmetic cost; otherwise it is the number 1."""
-
-    __array_ufunc__ = None
-
-    def __new__(cls):
-        return super().__new__(cls, 1.0)
-
-    def __mul__(self, other):
-        return other
-
-    __rmul__ = __mul__
-
-    def __add__(self, other):
-        return 1.0 + other
-
-    def __radd__(self, other):
-        return other + 1.0
-
-    def __sub__(self, other):
-        return 1.0 - other
-
-    def __rsub__(self, other):
-        return other - 1.0
-
-    def __neg__(self):
-        return -1.0
-
-    def __truediv__(self, other):
-        return 1.0 / other
-
-    def __rtruediv__(self, other):
-        return other
-
-    def __repr__(self):
-        return "ONE"
-
-
-ZERO, ONE = _Zero(), _One()
-ZEROS6 = [ZERO] * 6
-
-
-def known_constants(x):
-    """The nested list x with every exact 0.0 replaced by ZERO and every 1.0 by ONE."""
-    if isinstance(x, list):
-        return [known_constants(v) for v in x]
-    return ZERO if x == 0.0 else ONE if x == 1.0 else x
-
-
-def dot(a, b):
-    """Σ a_k b_k, accumulating in place once the sum is an array of its own."""
-    out, owned = ZERO, False
-    for x, y in zip(a, b):
-        t = x * y
-        if t is ZERO:
-            continue
-        if owned:
-            out += t
-        elif out is ZERO:
-            out, owned = t, t is not x and t is not y  # ONE·y is y itself, not a new array
-        else:
-            out, owned = out + t, True
-    return out
-
-
-def sparse(row) -> tuple:
-    """The (k, c) pairs of the non-zero entries of a constant row (ZERO entries dropped)."""
-    return tuple((k, c) for k, c in enumerate(row) if c is not ZERO)
-
-
-def sdot(terms, x):
-    """Σ c·x_k over the (k, c) pairs of a sparse constant row."""
-    out, owned = ZERO, False
-    for k, c in terms:
-        t = c * x[k]
-        if t is ZERO:
-            continue
-        if owned:
-            out += t
-        elif out is ZERO:
-            out, owned = t, t is not x[k]
-        else:
-            out, owned = out + t, True
-    return out
-
-
-def cross(a, b):
-    return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
-
-
-def cross_add(c, a, b):
-    """c + a × b, summed in one pass (no negations for a known-zero first product)."""
-    return [
-        c[0] + a[1] * b[2] - a[2] * b[1],
-        c[1] + a[2] * b[0] - a[0] * b[2],
-        c[2] + a[0] * b[1] - a[1] * b[0],
-    ]
-
-
-def cross_sub(c, a, b):
-    """c - a × b."""
-    return [
-        c[0] - a[1] * b[2] + a[2] * b[1],
-        c[1] - a[2] * b[0] + a[0] * b[2],
-        c[2] - a[0] * b[1] + a[1] * b[0],
-    ]
-
-
-def vadd(a, b):
-    return [x + y for x, y in zip(a, b)]
-
-
-def rot(R, x):
-    """R x for R given row-major as 9 components."""
-    return [dot(R[0:3], x), dot(R[3:6], x), dot(R[6:9], x)]
-
-
-def rot_t(R, x):
-    """Rᵀ x."""
-    return [dot(R[0::3], x), dot(R[1::3], x), dot(R[2::3], x)]
-
-
-def adjoint(T, V):
-    """Ad_T V = (R ω, p × R ω + R v) for T = (R, p)."""
-    R, p = T
-    w = rot(R, V[:3])
-    return w + cross_add(rot(R, V[3:]), p, w)
-
-
-def adjoint_t(T, F):
-    """Ad_Tᵀ F = (Rᵀ(m - p × f), Rᵀ f) for T = (R, p), F = (m, f)."""
-    R, p = T
-    return rot_t(R, cross_sub(F[:3], p, F[3:])) + rot_t(R, F[3:])
-
-
-def add_lie_bracket(Z, X, Y):
-    """Z + [X, Y], with [X, Y] = ad_X Y = (ω_X × ω_Y, v_X × ω_Y + ω_X × v_Y)."""
-    return cross_add(Z[:3], X[:3], Y[:3]) + cross_add(cross_add(Z[3:], X[3:], Y[:3]), X[:3], Y[3:])
-
-
-def add_coadjoint_bracket(Z, V, P, com_frame: bool):
-    """Z + {V, P}, with {V, P} = (ω × J + v × l, ω × l) = -ad_Vᵀ P; in a centre-of-mass frame
-    l = m v, so v × l = 0 and is left out."""
-    w = cross_add(Z[:3], V[:3], P[:3])
-    return (w if com_frame else cross_add(w, V[3:], P[3:])) + cross_add(Z[3:], V[:3], P[3:])
-
-
-def matvec(G, x):
-    """G x for G given as sparse rows."""
-    return [sdot(row, x) for row in G]
-
-
-def scale(c, x):
-    return [c * v for v in x]
+def _sin_cos(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """sin x and cos x from u = tan(x/2): 2u/(1 + u²) and 1 - u·sin x (accurate to rounding everywhere)."""
+    u = np.tan(0.5 * x)
+    s = (u + u) / (1.0 + u * u)
+    return s, 1.0 - u * s
 
 
 def _snap(a: np.ndarray) -> np.ndarray:
     """a with rounding residue (|a_k| ≤ 1e-15·max(1, |a|)) set to exact zero."""
-    return np.where(np.abs(a) <= 1e-15 * max(1.0, np.abs(a).max(initial=0.0)), 0.0, a)
+    return np.where(np.abs(a) <= tolerances.MODEL_ZERO * max(1.0, np.abs(a).max(initial=0.0)), 0.0, a)
 
 
 class Model:
@@ -223,18 +61,20 @@ class Model:
         # G_i = [[I, 0], [0, m·1]]: frame {i} is at the centre of mass
         self.com_frame = [not G_i[:3, 3:].any() and (G_i[3:, 3:] == G_i[3, 3] * np.eye(3)).all() for G_i in G]
         self.tip = (known_constants(tip[:3, :3].reshape(9).tolist()), known_constants(tip[:3, 3].tolist()))  # T_{n+1,n}
+        self.tapes: dict = {}  # recorded kernels (see newton_euler._tape_for), by kernel and pattern of inputs
 
-    def bases(self, theta, sin, cos):
-        """[(1, θ_i, sin(w_i θ_i), cos(w_i θ_i))]: all that T_{i,i-1}(θ_i) depends on."""
-        out = []
-        for i in range(self.n):
-            w = self.w[i]
-            if w == 0.0:
-                out.append((ONE, theta[i], ZERO, ZERO))
-            else:
-                x = theta[i] if w == 1.0 else w * theta[i]
-                out.append((ONE, theta[i], sin(x), cos(x)))
-        return out
+    def bases(self, theta):
+        """[(1, θ_i, sin(w_i θ_i), cos(w_i θ_i))]: all that T_{i,i-1}(θ_i) depends on, for θ as Python floats
+        or as an array (n, N) (its rows the components). Both take sin and cos from one tangent,
+        u = tan(x/2): sin x = 2u/(1 + u²), cos x = 1 - u sin x (numpy's tan is vectorized, its sin and cos
+        are not, here 20 times slower), so that a batch and one configuration get the same numbers."""
+        if isinstance(theta, np.ndarray):
+            s, c = _sin_cos(theta * np.array(self.w)[:, None])
+            sin, cos = list(s), list(c)
+        else:
+            s, c = _sin_cos(np.array([w * t for w, t in zip(self.w, theta)]))
+            sin, cos = s.tolist(), c.tolist()
+        return [(ONE, t, ZERO, ZERO) if w == 0.0 else (ONE, t, s, c) for w, t, s, c in zip(self.w, theta, sin, cos)]
 
     def transform(self, i: int, bases):
         """T_{i,i-1}(θ_i) as (R, p) component lists: link i's frame from the one before it
@@ -245,9 +85,43 @@ class Model:
         return e[:9], e[9:]
 
 
-def functions(scalar: bool):
-    """(sin, cos, sqrt) for Python floats or arrays."""
-    return (math.sin, math.cos, math.sqrt) if scalar else (np.sin, np.cos, np.sqrt)
+def _transform_coefficients(A: np.ndarray, M_back: np.ndarray) -> tuple[float, np.ndarray]:
+    """w = |ω| and C (12, 4) with [R | p] of exp(-[A]θ) M_back = C0 + C1 θ + C2 sin(wθ) + C3 cos(wθ).
+
+    For A = (ω, v), w > 0, K = [ω/w], u = v/w: exp(-[A]θ) has
+    R = (I + K²) - sin(wθ) K - cos(wθ) K²  and  p = K u - wθ (I + K²) u + sin(wθ) K² u - cos(wθ) K u;
+    for w = 0 (a translation): R = I, p = -v θ.
+    """
+    w_vec, v = A[:3], A[3:]
+    w = float(np.linalg.norm(w_vec))
+    I3 = np.eye(3)
+    if w == 0.0:
+        Rk = [I3, 0 * I3, 0 * I3, 0 * I3]
+        pk = [np.zeros(3), -v, np.zeros(3), np.zeros(3)]
+    else:
+        K = _core.skew(w_vec / w)
+        K2 = K @ K
+        u = v / w
+        Rk = [I3 + K2, 0 * I3, -K, -K2]
+        pk = [K @ u, -w * (u + K2 @ u), K2 @ u, -(K @ u)]
+    Rm, pm = M_back[:3, :3], M_back[:3, 3]
+    C = np.zeros((12, 4))
+    for j in range(4):
+        C[:9, j] = (Rk[j] @ Rm).reshape(9)
+        C[9:, j] = Rk[j] @ pm + pk[j]
+    return w, C
+
+
+def build_model(S: np.ndarray, com_frames: np.ndarray, G: np.ndarray) -> Model:
+    """The Model of a chain with space screws S (n, 6), centre-of-mass frames at home com_frames (n + 1, 4, 4)
+    (the last the end-effector) and inertias G (n, 6, 6) in those frames: A_i = Ad_{M_{0,i}⁻¹} S_i is joint i's
+    screw in frame {i}, and T_{i,i-1}(θ_i) = exp(-[A_i]θ_i) M_{i,i-1} with M_{i,i-1} = M_{0,i}⁻¹ M_{0,i-1}."""
+    n = S.shape[0]
+    inv = [_core.compose(*_core.inverse_rp(F[:3, :3], F[:3, 3])) for F in com_frames]
+    A = np.stack([_core.apply_adjoint(inv[i][:3, :3], inv[i][:3, 3], S[i]) for i in range(n)])
+    back = [inv[0]] + [inv[i] @ com_frames[i - 1] for i in range(1, n + 1)]  # M_{i,i-1}, and M_{n+1,n}
+    w, C = zip(*[_transform_coefficients(A[i], back[i]) for i in range(n)])
+    return Model(A, np.array(w), np.array(C), G, back[n])
 
 
 def link_wrench(k: Model, i: int, V, dV):
@@ -311,7 +185,7 @@ def cholesky_solve(M, b, sqrt):
     inv = [ZERO] * n
     for j in range(n):
         d = M[j][j] - dot(L[j][:j], L[j][:j])
-        if d is ZERO or np.any(np.asarray(d) <= 1e-12 * np.abs(np.asarray(M[j][j]))):
+        if d is ZERO or np.any(np.asarray(d) <= tolerances.MASS_MATRIX * np.abs(np.asarray(M[j][j]))):
             raise ValueError("the mass matrix is not positive definite at theta (a link inertia is singular)")
         L[j][j] = sqrt(d)
         inv[j] = 1.0 / L[j][j]
