@@ -50,6 +50,7 @@ class Browser:
         self.arrivals: list[float] = []
         self.pending: list[float] = []  # moves sent and not yet answered by a frame
         self.rtts: list[float] = []
+        self.texts: dict[str, str] = {}  # markdown uuid -> content
         self.reader = asyncio.get_running_loop().create_task(self._read())
 
     @classmethod
@@ -76,6 +77,13 @@ class Browser:
                             reply = {"type": "LocalStorageGetItemResponseMessage", "value": None, "error": None}
                             await self.send({**reply, "request_uuid": m["request_uuid"]})
                     self.tab.apply(payload, buffers)
+                    for m in payload["messages"]:  # (Tab keeps inputs only: markdown has no value)
+                        if m["type"] == "GuiMarkdownMessage":
+                            self.texts[m["uuid"]] = m["props"].get("content", "")
+                        elif m["type"] == "GuiUpdateMessage" and m["uuid"] in self.texts:
+                            self.texts[m["uuid"]] = m["updates"].get("content", self.texts[m["uuid"]])
+                        elif m["type"] == "GuiRemoveMessage":
+                            self.texts.pop(m["uuid"], None)
         except websockets.exceptions.ConnectionClosed:
             pass
 
@@ -101,7 +109,7 @@ class Browser:
         return [c for c in found if exact is None or c["label"] == exact]
 
     def markdown(self) -> list[str]:
-        return [c["props"].get("content", "") for c in self.tab.gui.values() if c["type"] == "GuiMarkdownMessage"]
+        return list(self.texts.values())
 
     async def close(self) -> None:
         await self.ws.close()
