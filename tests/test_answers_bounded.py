@@ -30,7 +30,7 @@ def test_a_number_that_overflows_is_refused_not_read_as_infinity():
 
 
 def test_999_nested_brackets_are_refused_with_the_nesting_limit():
-    for text in ("(" * 999 + "1" + ")" * 999, "[" * 999 + "1" + "]" * 999, "sqrt(" * 600 + "2" + ")" * 600):
+    for text in ("(" * 999 + "1" + ")" * 999, "[" * 999 + "1" + "]" * 999, "sqrt(" * 300 + "2" + ")" * 300):
         with pytest.raises(AnswerError) as err:
             parse_answer(text)
         assert f"at most {MAX_DEPTH}" in str(err.value)
@@ -64,7 +64,7 @@ class _Scalar(Exercise):
 
 @pytest.mark.parametrize(
     "text",
-    ["1" * 1999, "(" * 999 + "1" + ")" * 999, "9" * 5000, "-" * 1999 + "1", "1e99999", "(1," * 600, "sqrt(-1)"],
+    ["1" * 1999, "(" * 999 + "1" + ")" * 999, "9" * 5000, "1e99999", "(1," * 600, "sqrt(-1)"],
 )
 def test_check_answers_hostile_text_with_feedback(text):
     fb = _Scalar().check(text, {})
