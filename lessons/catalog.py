@@ -47,6 +47,20 @@ def get(lesson_id: str) -> type[Lesson]:
     raise ValueError(f"lesson_id: no lesson {lesson_id!r} (known: {', '.join(c.id for c in lessons())})")
 
 
+def find(key: str) -> type[Lesson]:
+    """The lesson named by its id ("pitch") or its number in the course ("3", as `screwlab lessons` prints it);
+    ValueError listing the known ones otherwise."""
+    key = str(key).strip()
+    if key.isascii() and key.isdigit():
+        for cls in lessons():
+            if cls.number == int(key):
+                return cls
+        raise ValueError(
+            f"no lesson number {key} (the course has lessons {lessons()[0].number}–{lessons()[-1].number})"
+        )
+    return get(key)
+
+
 def neighbours(lesson_id: str) -> tuple[type[Lesson] | None, type[Lesson] | None]:
     """(previous, next) lesson in course order."""
     all_ = lessons()

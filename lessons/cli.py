@@ -11,13 +11,13 @@ from screwlab.extensions import register_subcommand
 from . import catalog
 
 
-def _known(lesson_id: str) -> bool:
+def _find(key: str) -> str | None:
+    """The id of the lesson named by id or number, or None after printing why not."""
     try:
-        catalog.get(lesson_id)
+        return catalog.find(key).id
     except ValueError as exc:
         print(f"screwlab: {exc}", file=sys.stderr)
-        return False
-    return True
+        return None
 
 
 def run_list(args: argparse.Namespace) -> int:
@@ -27,18 +27,20 @@ def run_list(args: argparse.Namespace) -> int:
 
 
 def run_lesson(args: argparse.Namespace) -> int:
-    if not _known(args.id):
+    lesson_id = _find(args.id)
+    if lesson_id is None:
         return 2
-    return serve(args, "lesson", {"id": args.id})
+    return serve(args, "lesson", {"id": lesson_id})
 
 
 def run_export(args: argparse.Namespace) -> int:
     from .export import export_lesson
 
-    if not _known(args.id):
+    lesson_id = _find(args.id)
+    if lesson_id is None:
         return 2
     try:
-        path = export_lesson(args.id, args.output, fps=args.fps)
+        path = export_lesson(lesson_id, args.output, fps=args.fps)
     except OSError as exc:
         print(f"screwlab: cannot write {args.output}: {exc}", file=sys.stderr)
         return 1
@@ -114,12 +116,12 @@ def add_subcommands(sub) -> None:
     """Add `lessons`, `lesson` and `export` to the `screwlab` subparsers."""
     p = sub.add_parser("lessons", help="list the course: number, id and title of every lesson")
     p.set_defaults(run=run_list)
-    p = sub.add_parser("lesson", help="open one lesson (ids: screwlab lessons)")
-    p.add_argument("id", help="lesson id, e.g. twists")
+    p = sub.add_parser("lesson", help="open one lesson by id or number (both: screwlab lessons)")
+    p.add_argument("id", help="lesson id or number, e.g. twists or 2")
     add_serving_options(p, False)
     p.set_defaults(run=run_lesson)
     p = sub.add_parser("export", help="write one lesson's scene as a self-contained, view-only HTML file")
-    p.add_argument("id", help="lesson id, e.g. chasles")
+    p.add_argument("id", help="lesson id or number, e.g. chasles or 1")
     p.add_argument("-o", "--output", required=True, help="the HTML file to write")
     p.add_argument("--fps", type=float, default=20.0, help="frames per second of a recorded animation (default 20)")
     p.set_defaults(run=run_export)

@@ -1,11 +1,12 @@
 """The lesson format: one lesson = one module `lessons/course/lNN_<slug>.py` with one Lesson subclass.
 
-A subclass sets the class attributes `id`, `number`, `title`, `summary`, `text` (Markdown with `$…$` /
-`$$…$$` LaTeX), `exercises` (≥ 2 Exercise instances) and optionally `duration` (> 0: animated over
-`self.t` ∈ [0, 1]), `camera`, `grid`; and defines `build()` (create scene nodes below `self.name(...)`
-and controls with `self.slider` / `checkbox` / `dropdown` / `number_input`, once) and `update()`
-(redraw from the controls' current values and `self.t`, by assignment). lessons/README.md has the
-rules and a template.
+A subclass sets the class attributes `id`, `number`, `title`, `summary`, `needs` (the ids of the earlier
+lessons it builds on) or `prerequisites` (in words, for the first ones), `text` (Markdown with `$…$` /
+`$$…$$` LaTeX, `### ` headed steps, `{lesson:ID}` for a reference to an earlier lesson), `exercises`
+(≥ 2 Exercise instances) and optionally `duration` (> 0: animated over `self.t` ∈ [0, 1]), `camera`,
+`grid`; and defines `build()` (create scene nodes below `self.name(...)` and controls with `self.slider` /
+`checkbox` / `dropdown` / `number_input` / `button`, once) and `update()` (redraw from the controls'
+current values and `self.t`, by assignment). lessons/README.md has the rules and a template.
 """
 
 from __future__ import annotations
@@ -30,6 +31,8 @@ class Lesson:
     number: ClassVar[int] = 0
     title: ClassVar[str] = ""
     summary: ClassVar[str] = ""
+    needs: ClassVar[tuple[str, ...]] = ()
+    prerequisites: ClassVar[str] = ""
     text: ClassVar[str] = ""
     exercises: ClassVar[tuple[Exercise, ...]] = ()
     duration: ClassVar[float] = 0.0
@@ -37,6 +40,9 @@ class Lesson:
     grid: ClassVar[bool] = True
 
     def __init__(self, scene, gui, root: str = "/lesson", guard: Callable | None = None, animate: bool = False):
+        """animate: ticking *play* runs the motion in a thread (a live tab); without it (tests, the export)
+        the time moves only by set_time. The lesson opens paused: no thread runs until *play* is ticked,
+        and it ends when *play* is unticked or the lesson closes."""
         self.scene = scene
         self.gui = gui
         self.root = root.rstrip("/")
@@ -55,11 +61,10 @@ class Lesson:
             self.build()
             if self.duration > 0:
                 self.time_slider = self.slider("time", 0.0, 1.0, 0.005, 0.0, hint="position along the motion")
-                self.playing = self.checkbox("play", animate, hint="animate the motion")
+                self.playing = self.checkbox("play", False, hint="animate the motion")
+                if animate:
+                    self.playing.on_update(self._guard(lambda _: self._start()))
             self.update()
-        if self.duration > 0 and animate:
-            self._thread = threading.Thread(target=self._play, name=f"lesson-{self.id}", daemon=True)
-            self._thread.start()
 
     # -- to override ---------------------------------------------------------------------------
     def build(self) -> None:
@@ -86,6 +91,22 @@ class Lesson:
 
     def _control(self, handle):
         handle.on_update(self._guard(self.refresh))
+        self.controls.append(handle)
+        self._gui_handles.append(handle)
+        return handle
+
+    def button(self, label: str, on_click: Callable[[], None], hint: str | None = None):
+        """A button whose click runs on_click() under the lesson lock, then update(); listed in self.controls."""
+
+        def clicked(_):
+            with self.lock:
+                if self.closed:
+                    return
+                on_click()
+            self.refresh()
+
+        handle = self.gui.add_button(label, hint=hint)
+        handle.on_click(self._guard(clicked))
         self.controls.append(handle)
         self._gui_handles.append(handle)
         return handle
@@ -118,13 +139,30 @@ class Lesson:
             self.time_slider.value = min(max(float(t), 0.0), 1.0)  # its callback runs refresh()
             self.refresh()  # (again, in case the value did not change)
 
+    frame_time: ClassVar[float] = 1.0 / 30.0  # seconds between animation frames while playing
+
+    def advance(self, dt: float) -> None:
+        """One animation frame, dt seconds on: by default the time moves on, wrapping round at 1."""
+        self.time_slider.value = (float(self.time_slider.value) + dt / self.duration) % 1.0
+
+    def _start(self) -> None:
+        """Start the animation thread (once) if *play* is ticked."""
+        with self.lock:
+            if self.closed or not self.playing.value or self._thread is not None:
+                return
+            self._thread = threading.Thread(target=self._play, name=f"lesson-{self.id}", daemon=True)
+            self._thread.start()
+
     def _play(self) -> None:
-        dt = 1.0 / 30.0
-        while not self.closed:
+        dt = self.frame_time
+        while True:
             time.sleep(dt)
+            with self.lock:
+                if self.closed or not self.playing.value:
+                    self._thread = None  # a later tick starts a new thread
+                    return
             try:
-                if self.playing.value and not self.closed:
-                    self.time_slider.value = (float(self.time_slider.value) + dt / self.duration) % 1.0
+                self.advance(dt)
             except Exception:  # the tab went away mid-update
                 if self.closed:
                     return

@@ -1,4 +1,4 @@
-"""Lessons 14–15 (rigid-body and chain dynamics): answers against derivations written here by hand.
+"""Lessons 16–17 (rigid-body and chain dynamics): answers against derivations written here by hand.
 
 Spatial inertia by the parallel-axis theorem, momentum as (I_c ω + c × l, m v_c), the wrench in a centre-of-mass
 frame as (I ω̇ + ω × Iω, m(v̇ + ω × v)); for the planar 3R arm, rod centres and joints by trigonometry,
@@ -14,8 +14,8 @@ import math
 import numpy as np
 import pytest
 
-from screwlab.lessons.course import l14_rigid_body_dynamics as l14
-from screwlab.lessons.course import l15_chain_dynamics as l15
+from screwlab.lessons.course import l16_rigid_body_dynamics as l16
+from screwlab.lessons.course import l17_chain_dynamics as l17
 
 DRAWS = 25
 G = 9.81
@@ -27,7 +27,7 @@ def _draws(ex, seed=0):
 
 
 def test_inertia_about_the_origin_is_the_parallel_axis_theorem():
-    ex = l14.InertiaAboutOrigin()
+    ex = l16.InertiaAboutOrigin()
     for p in _draws(ex):
         c = p["c"]
         want = np.diag(p["I"]) + p["m"] * (np.dot(c, c) * np.eye(3) - np.outer(c, c))
@@ -35,7 +35,7 @@ def test_inertia_about_the_origin_is_the_parallel_axis_theorem():
 
 
 def test_momentum_is_spin_plus_moment_of_linear_momentum():
-    ex = l14.Momentum()
+    ex = l16.Momentum()
     for p in _draws(ex):
         w, v, c, m = p["V"][:3], p["V"][3:], p["c"], p["m"]
         l = m * (v + np.cross(w, c))
@@ -44,7 +44,7 @@ def test_momentum_is_spin_plus_moment_of_linear_momentum():
 
 
 def test_wrench_in_a_centre_of_mass_frame_is_euler_plus_newton():
-    ex = l14.GyroscopicWrench()
+    ex = l16.GyroscopicWrench()
     for p in _draws(ex):
         I, w, v, m = np.diag(p["I"]), p["w"], p["v"], p["m"]
         dw, dv = p["dV"][:3], p["dV"][3:]
@@ -53,7 +53,7 @@ def test_wrench_in_a_centre_of_mass_frame_is_euler_plus_newton():
 
 
 def test_lesson_14_example_numbers():
-    I = l14.box_inertia(3.0, (0.4, 0.2, 0.2))
+    I = l16.box_inertia(3.0, (0.4, 0.2, 0.2))
     np.testing.assert_allclose(np.diag(I), [0.02, 0.05, 0.05], atol=1e-12)
     w = np.array([2.0, 0.0, 2.0])
     np.testing.assert_allclose(np.cross(w, I @ w), [0.0, -0.12, 0.0], atol=1e-12)
@@ -79,7 +79,7 @@ def _mass_matrix(p):
 
 
 def test_gravity_torques_are_the_moments_of_the_weights_beyond_each_joint():
-    ex = l15.GravityTorque()
+    ex = l17.GravityTorque()
     for p in _draws(ex):
         joints, centres = _rods(p)
         want = [p["m"] * G * sum(centres[k, 0] - joints[j, 0] for k in range(j, 3)) for j in range(3)]
@@ -87,13 +87,13 @@ def test_gravity_torques_are_the_moments_of_the_weights_beyond_each_joint():
 
 
 def test_mass_matrix_entry_by_the_rod_formula():
-    ex = l15.MassMatrixEntry()
+    ex = l17.MassMatrixEntry()
     for p in _draws(ex):
         np.testing.assert_allclose(ex.answer(p), _mass_matrix(p)[p["i"], p["j"]], atol=1e-9)
 
 
 def test_kinetic_energy_from_centre_velocities_by_finite_differences():
-    ex = l15.KineticEnergy()
+    ex = l17.KineticEnergy()
     for p in _draws(ex):
         h, dth = 1e-6, p["dtheta"]
 
@@ -109,13 +109,13 @@ def test_kinetic_energy_from_centre_velocities_by_finite_differences():
 
 def test_lesson_15_example_numbers():
     p = {"L": 1.0, "m": 1.0, "theta": np.zeros(3)}
-    np.testing.assert_allclose(l15.GravityTorque().answer(p), [44.145, 19.62, 4.905], atol=1e-9)
+    np.testing.assert_allclose(l17.GravityTorque().answer(p), [44.145, 19.62, 4.905], atol=1e-9)
     M = _mass_matrix(p)
     assert M[2, 2] == pytest.approx(1 / 3) and M[0, 0] == pytest.approx(9.0)
 
 
 def test_scene_14_wrench_is_the_rate_of_the_fixed_frame_momentum(server):
-    lesson = l14.RigidBodyDynamics(server.scene, server.gui, root="/t14")
+    lesson = l16.RigidBodyDynamics(server.scene, server.gui, root="/t14")
     try:
         lesson.tilt.value, lesson.offset.value = 35.0, 0.25
         for t in (0.1, 0.37, 0.8):
@@ -134,13 +134,13 @@ def test_scene_14_wrench_is_the_rate_of_the_fixed_frame_momentum(server):
 
 
 def test_scene_15_energy_is_kept_without_damping_and_lost_with_it(server):
-    lesson = l15.ChainDynamics(server.scene, server.gui, root="/t15")
+    lesson = l17.ChainDynamics(server.scene, server.gui, root="/t15")
     try:
-        lesson.set_time(1.5 / l15.T_END)
+        lesson.set_time(1.5 / l17.T_END)
         E = lesson.energy.sum(axis=1)
         assert len(E) == 151 and np.abs(E - E[0]).max() < 0.05
         lesson.damping.value = 1.0
-        lesson.set_time(1.5 / l15.T_END)
+        lesson.set_time(1.5 / l17.T_END)
         E = lesson.energy.sum(axis=1)
         assert E[-1] < E[0] - 1.0 and np.all(np.diff(E) < 1e-6)
     finally:

@@ -12,7 +12,7 @@ from scipy.spatial.transform import Rotation
 from screwlab.lessons.course import l05_exponential as l5
 from screwlab.lessons.course import l06_poe as l6
 from screwlab.lessons.course import l07_adjoint as l7
-from screwlab.lessons.course import l08_jacobian as l8
+from screwlab.lessons.course import l09_jacobian as l9
 
 SEEDS = range(12)
 
@@ -132,14 +132,14 @@ def _vee(X):
 
 def test_jacobian_answers_match_finite_differences():
     dt = 1e-6
-    for p in _draws(l8.TwistFromRates()):
+    for p in _draws(l9.TwistFromRates()):
         L, th, rates = p["L"], p["theta"], p["rates"]
         dT = (_planar_T(L, th + dt * rates) - _planar_T(L, th - dt * rates)) / (2 * dt)
         V_s = _vee(dT @ np.linalg.inv(_planar_T(L, th)))
-        np.testing.assert_allclose(l8.TwistFromRates().answer(p), V_s, atol=1e-6)
+        np.testing.assert_allclose(l9.TwistFromRates().answer(p), V_s, atol=1e-6)
         tool_rate = (_planar(L, th + dt * rates)[1] - _planar(L, th - dt * rates)[1]) / (2 * dt)
-        np.testing.assert_allclose(l8.ToolVelocity().answer(p), tool_rate, atol=1e-6)
-    ex = l8.JacobianColumn()
+        np.testing.assert_allclose(l9.ToolVelocity().answer(p), tool_rate, atol=1e-6)
+    ex = l9.JacobianColumn()
     for p in _draws(ex):
         q = _planar(p["L"], p["theta"])[0][p["joint"] - 1]  # the joint's current position
         np.testing.assert_allclose(ex.answer(p), [0, 0, 1, q[1], -q[0], 0], atol=1e-12)
@@ -147,5 +147,5 @@ def test_jacobian_answers_match_finite_differences():
 
 def test_the_worked_example_of_lesson_8():
     p = {"L": np.ones(3), "theta": np.array([0, math.pi / 2, 0]), "rates": np.array([0.0, 0.0, 1.0])}
-    np.testing.assert_allclose(l8.TwistFromRates().answer(p), [0, 0, 1, 1, -1, 0], atol=1e-12)
-    np.testing.assert_allclose(l8.ToolVelocity().answer(p), [-1, 0, 0], atol=1e-12)
+    np.testing.assert_allclose(l9.TwistFromRates().answer(p), [0, 0, 1, 1, -1, 0], atol=1e-12)
+    np.testing.assert_allclose(l9.ToolVelocity().answer(p), [-1, 0, 0], atol=1e-12)

@@ -1,4 +1,4 @@
-"""Lessons 9–12 (singularities, wrenches, power and reciprocity, statics): answers checked against independent
+"""Lessons 10, 12–14 (singularities, wrenches, power and reciprocity, statics): answers checked against independent
 derivations — hand formulas, finite differences of forward kinematics, virtual work — not screwcore's own."""
 
 from __future__ import annotations
@@ -10,10 +10,10 @@ import pytest
 
 import screwcore as sc
 from screwcore.robots import singularity_report
-from screwlab.lessons.course import l09_singularities as l9
-from screwlab.lessons.course import l10_wrenches as l10
-from screwlab.lessons.course import l11_power_reciprocity as l11
-from screwlab.lessons.course import l12_statics as l12
+from screwlab.lessons.course import l10_singularities as l10
+from screwlab.lessons.course import l12_wrenches as l12
+from screwlab.lessons.course import l13_power_reciprocity as l13
+from screwlab.lessons.course import l14_statics as l14
 
 SEEDS = range(10)
 UR5 = sc.load_robot("ur5")
@@ -51,23 +51,23 @@ def _fd_position(fk, theta, i, eps=1e-6):
     return (fk(theta + d)[:3, 3] - fk(theta - d)[:3, 3]) / (2 * eps)
 
 
-# -- lesson 9 ------------------------------------------------------------------------------------
+# -- lesson 10 -----------------------------------------------------------------------------------
 
 
 def test_the_ur5_poses_are_singular_where_the_lesson_says():
-    for name, (robot, pose) in l9.POSES.items():
+    for name, (robot, pose) in l10.POSES.items():
         if robot != "UR5":
             continue
         rep = singularity_report(UR5, np.radians(pose))
         assert rep.singular == ("singularity" in name), (name, rep.message)
-    wrist = singularity_report(UR5, np.radians(l9.POSES["UR5: wrist singularity (θ5 = 0)"][1]))
+    wrist = singularity_report(UR5, np.radians(l10.POSES["UR5: wrist singularity (θ5 = 0)"][1]))
     assert set(wrist.dependent) >= {1, 2, 3, 5}
-    elbow = singularity_report(UR5, np.radians(l9.POSES["UR5: elbow singularity (θ3 = 0)"][1]))
+    elbow = singularity_report(UR5, np.radians(l10.POSES["UR5: elbow singularity (θ3 = 0)"][1]))
     assert set(elbow.dependent) >= {1, 2, 3}
 
 
 def test_the_shoulder_pose_puts_the_wrist_point_in_the_plane_of_axis_1():
-    theta = np.radians(l9.POSES["UR5: shoulder singularity"][1])
+    theta = np.radians(l10.POSES["UR5: shoulder singularity"][1])
     J = UR5.jacobian(theta)
     axes = sc.screw_axis(J.T)
     # the wrist point: where axes 5 and 6 meet (closest points of the two lines)
@@ -86,7 +86,7 @@ def test_the_shoulder_pose_puts_the_wrist_point_in_the_plane_of_axis_1():
 
 
 def test_self_motion_rates_leave_the_tool_still():
-    ex = l9.SelfMotion()
+    ex = l10.SelfMotion()
     for p in _draws(ex):
         r = ex.answer(p)
         assert r[0] == 1.0
@@ -102,7 +102,7 @@ def test_self_motion_rates_leave_the_tool_still():
 
 
 def test_the_ellipse_area_is_the_cauchy_binet_sum_and_the_lessons_example():
-    ex = l9.EllipseArea()
+    ex = l10.EllipseArea()
     example = {"L": np.ones(3), "theta": np.array([0.0, math.pi / 2, 0.0])}
     assert ex.answer(example) == pytest.approx(math.sqrt(5))
     for p in _draws(ex):
@@ -113,7 +113,7 @@ def test_the_ellipse_area_is_the_cauchy_binet_sum_and_the_lessons_example():
 
 
 def test_opposite_rates_on_parallel_wrist_axes_translate_the_tool():
-    ex = l9.WristTranslation()
+    ex = l10.WristTranslation()
     for p in _draws(ex):
         V = ex.answer(p)
         i, j = p["pair"]
@@ -130,11 +130,11 @@ def test_opposite_rates_on_parallel_wrist_axes_translate_the_tool():
         assert np.linalg.norm(V[3:]) > 0.05
 
 
-# -- lesson 10 -----------------------------------------------------------------------------------
+# -- lesson 12 -----------------------------------------------------------------------------------
 
 
 def test_the_issue_example_force_has_moment_minus_ten_about_z():
-    ex = l10.ForceWrench()
+    ex = l12.ForceWrench()
     p = {"f": np.array([10.0, 0.0, 0.0]), "q": np.array([0.0, 1.0, 0.0])}
     np.testing.assert_allclose(ex.answer(p), [0, 0, -10, 10, 0, 0], atol=1e-12)
     assert ex.check("(0, 0, -10, 10, 0, 0)", p).correct
@@ -142,7 +142,7 @@ def test_the_issue_example_force_has_moment_minus_ten_about_z():
 
 
 def test_force_wrench_moment_is_the_same_for_every_point_of_the_line():
-    ex = l10.ForceWrench()
+    ex = l12.ForceWrench()
     for p in _draws(ex):
         F = ex.answer(p)
         f, q = p["f"], p["q"]
@@ -153,12 +153,12 @@ def test_force_wrench_moment_is_the_same_for_every_point_of_the_line():
 
 
 def test_pitch_and_central_axis_by_hand():
-    for p in _draws(l10.WrenchPitch()):
+    for p in _draws(l12.WrenchPitch()):
         m, f = p["F"][:3], p["F"][3:]
-        assert l10.WrenchPitch().answer(p) == pytest.approx(float(m @ f) / float(f @ f))
-    for p in _draws(l10.CentralAxis()):
+        assert l12.WrenchPitch().answer(p) == pytest.approx(float(m @ f) / float(f @ f))
+    for p in _draws(l12.CentralAxis()):
         m, f = p["F"][:3], p["F"][3:]
-        r0 = l10.CentralAxis().answer(p)
+        r0 = l12.CentralAxis().answer(p)
         assert abs(r0 @ f) < 1e-12  # the point nearest the origin is perpendicular to the axis
         moment = m - np.cross(r0, f)
         np.testing.assert_allclose(np.cross(moment, f), 0.0, atol=1e-12)  # parallel to f on the axis
@@ -167,11 +167,11 @@ def test_pitch_and_central_axis_by_hand():
         assert np.linalg.norm(m - np.cross(r0 + 0.3 * off, f)) > np.linalg.norm(moment)
 
 
-# -- lesson 11 -----------------------------------------------------------------------------------
+# -- lesson 13 -----------------------------------------------------------------------------------
 
 
 def test_power_is_the_force_times_the_velocity_of_its_point():
-    ex = l11.PowerOfAForce()
+    ex = l13.PowerOfAForce()
     for p in _draws(ex):
         # rotation about the axis through q along d at the rate: the point's velocity ω × (x − q)
         v_point = p["rate"] * np.cross(p["d"], p["p"] - p["q"])
@@ -179,14 +179,14 @@ def test_power_is_the_force_times_the_velocity_of_its_point():
 
 
 def test_reciprocal_pitch_and_constraint_moment():
-    ex = l11.ReciprocalPitch()
+    ex = l13.ReciprocalPitch()
     for p in _draws(ex):
         h = ex.answer(p)
         d = p["d"]
         assert h == pytest.approx(-float(d @ p["m"]) / float(d @ p["f"]))
         V = sc.twist_from_screw(np.zeros(3), d, h)
         assert abs(sc.reciprocal_product(V, np.concatenate([p["m"], p["f"]]))) < 1e-12
-    ex = l11.ConstraintWrench()
+    ex = l13.ConstraintWrench()
     for p in _draws(ex):
         a, b = p["q"][:2]
         f = p["f"]
@@ -194,23 +194,23 @@ def test_reciprocal_pitch_and_constraint_moment():
 
 
 def test_joint_constraint_systems_have_the_expected_sizes():
-    sizes = {kind: len(sc.reciprocal_wrenches(l11._joint_twists(kind))) for kind in l11.JOINTS}
+    sizes = {kind: len(sc.reciprocal_wrenches(l13._joint_twists(kind))) for kind in l13.JOINTS}
     assert list(sizes.values()) == [5, 5, 5, 4]
-    hinge = l11._joint_twists("revolute (pitch 0)")
+    hinge = l13._joint_twists("revolute (pitch 0)")
     # a force meeting the hinge axis, one parallel to it, and a perpendicular couple are all carried
     for F in (
-        sc.wrench_from_force([0.0, 3.0, 1.0], l11.JOINT_POINT + [0.0, 0.0, 2.0]),
+        sc.wrench_from_force([0.0, 3.0, 1.0], l13.JOINT_POINT + [0.0, 0.0, 2.0]),
         sc.wrench_from_force([0.0, 0.0, 1.0], [4.0, -1.0, 0.0]),
         np.array([1.0, -2.0, 0.0, 0.0, 0.0, 0.0]),
     ):
         assert abs(sc.reciprocal_product(hinge[0], F)) < 1e-12
 
 
-# -- lesson 12 -----------------------------------------------------------------------------------
+# -- lesson 14 -----------------------------------------------------------------------------------
 
 
 def test_tip_force_torques_by_virtual_work():
-    ex = l12.TipForceTorques()
+    ex = l14.TipForceTorques()
     example = {"L": np.ones(3), "theta": np.array([0.0, math.pi / 2, 0.0]), "f": np.array([1.0, 0.0, 0.0])}
     np.testing.assert_allclose(ex.answer(example), [-2, -2, -1], atol=1e-12)
     example["f"] = np.array([0.0, 1.0, 0.0])
@@ -222,15 +222,15 @@ def test_tip_force_torques_by_virtual_work():
 
 
 def test_payload_torques_are_the_gradient_of_the_payload_height():
-    ex = l12.PayloadTorques()
+    ex = l14.PayloadTorques()
     for p in _draws(ex):
-        weight = p["mass"] * l12.G
+        weight = p["mass"] * l14.G
         want = [weight * _fd_position(UR5.fk, p["theta"], i)[2] for i in (1, 2, 3)]
         np.testing.assert_allclose(ex.answer(p), want, atol=1e-6)
 
 
 def test_the_wrench_from_torques_gives_back_the_torques():
-    ex = l12.WrenchFromTorques()
+    ex = l14.WrenchFromTorques()
     for p in _draws(ex):
         c_z, f_x, f_y = ex.answer(p)
         fk = _planar_fk(p["L"])

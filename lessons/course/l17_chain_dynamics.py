@@ -1,4 +1,4 @@
-"""Lesson 15: serial-chain dynamics — reciprocity removes the joint reactions; a 3R arm falling under gravity."""
+"""Lesson 17: serial-chain dynamics — reciprocity removes the joint reactions; a 3R arm falling under gravity."""
 
 from __future__ import annotations
 
@@ -137,7 +137,7 @@ class KineticEnergy(Exercise):
 
 class ChainDynamics(Lesson):
     id = "chain-dynamics"
-    number = 15
+    number = 17
     title = "Serial-chain dynamics: reactions drop out"
     summary = "τ_j = S_jᵀ Σ_{i≥j} (N_i ṡ_i + {s_i, N_i s_i}): a 3R arm falling under gravity, with its energy."
     exercises = (GravityTorque(), MassMatrixEntry(), KineticEnergy())

@@ -1,4 +1,4 @@
-"""Lesson 13: screw systems — the span of a set of screws, its reciprocal system, and the cylindroid."""
+"""Lesson 15: screw systems — the span of a set of screws, its reciprocal system, and the cylindroid."""
 
 from __future__ import annotations
 
@@ -162,7 +162,7 @@ class CylindroidMember(Exercise):
 
 class ScrewSystems(Lesson):
     id = "screw-systems"
-    number = 13
+    number = 15
     title = "Screw systems and the cylindroid"
     summary = "All combinations of a few screws, the wrenches reciprocal to them, and the surface two screws span."
     exercises = (SpanDimension(), PrincipalPitches(), CylindroidMember())

@@ -1,4 +1,4 @@
-"""Lesson 8: Jacobians — the columns are the current joint screws, and V = J(θ) θ̇."""
+"""Lesson 9: Jacobians — the columns are the current joint screws, and V = J(θ) θ̇."""
 
 from __future__ import annotations
 
@@ -127,7 +127,7 @@ class ToolVelocity(Exercise):
 
 class Jacobian(Lesson):
     id = "jacobian"
-    number = 8
+    number = 9
     title = "Jacobians"
     summary = "The columns of J(θ) are the joint screws where they are now; the tool's twist is V = J(θ) θ̇."
     exercises = (JacobianColumn(), TwistFromRates(), ToolVelocity())

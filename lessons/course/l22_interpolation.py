@@ -1,4 +1,4 @@
-"""Lesson 18: interpolating poses — ScLERP along the screw versus decoupled rotation and translation."""
+"""Lesson 22: interpolating poses — ScLERP along the screw versus decoupled rotation and translation."""
 
 from __future__ import annotations
 
@@ -123,7 +123,7 @@ class DualQuaternion(Exercise):
 
 class Interpolation(Lesson):
     id = "interpolation"
-    number = 18
+    number = 22
     title = "Interpolation: ScLERP along the screw"
     summary = "Blending two poses along their screw with dual quaternions, against slerp-plus-lerp."
     exercises = (DecoupledPoint(), SclerpPoint(), DualQuaternion())

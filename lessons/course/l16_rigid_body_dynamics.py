@@ -1,4 +1,4 @@
-"""Lesson 14: rigid-body dynamics in screw form — spatial inertia, momentum and the Newton–Euler equation."""
+"""Lesson 16: rigid-body dynamics in screw form — spatial inertia, momentum and the Newton–Euler equation."""
 
 from __future__ import annotations
 
@@ -153,7 +153,7 @@ class GyroscopicWrench(Exercise):
 
 class RigidBodyDynamics(Lesson):
     id = "rigid-body-dynamics"
-    number = 14
+    number = 16
     title = "Rigid-body dynamics in screw form"
     summary = "Spatial inertia N, momentum P = N V, and the wrench N V̇ + {V, N V} that moves a rigid body."
     exercises = (InertiaAboutOrigin(), Momentum(), GyroscopicWrench())

@@ -1,4 +1,4 @@
-"""Lesson 16: grasping — contact wrenches, friction cones, form and force closure."""
+"""Lesson 19: grasping — contact wrenches, friction cones, form and force closure."""
 
 from __future__ import annotations
 
@@ -166,7 +166,7 @@ class BalanceLoad(Exercise):
 
 class Grasping(Lesson):
     id = "grasping"
-    number = 16
+    number = 19
     title = "Grasping: contact wrenches and closure"
     summary = "Each finger applies wrenches from a cone; a grasp holds against everything when they span all wrenches."
     exercises = (FingerWrenches(), ConeEdge(), BalanceLoad())

@@ -1,4 +1,4 @@
-"""Lesson 9: singularities and manipulability — joint screws become dependent; velocity ellipsoids."""
+"""Lesson 10: singularities and manipulability — joint screws become dependent; velocity ellipsoids."""
 
 from __future__ import annotations
 
@@ -179,7 +179,7 @@ class WristTranslation(Exercise):
 
 class Singularities(Lesson):
     id = "singularities"
-    number = 9
+    number = 10
     title = "Singularities and manipulability"
     summary = "Where the joint screws become dependent the arm loses a direction of motion; ellipsoids show how near."
     exercises = (SelfMotion(), EllipseArea(), WristTranslation())

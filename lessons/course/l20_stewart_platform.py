@@ -1,4 +1,4 @@
-"""Lesson 17: parallel mechanisms — the Stewart platform's legs as zero-pitch wrenches, and its singularities."""
+"""Lesson 20: parallel mechanisms — the Stewart platform's legs as zero-pitch wrenches, and its singularities."""
 
 from __future__ import annotations
 
@@ -180,7 +180,7 @@ class Mobility(Exercise):
 
 class StewartPlatform(Lesson):
     id = "stewart-platform"
-    number = 17
+    number = 20
     title = "Parallel mechanisms: the Stewart platform"
     summary = "Six legs, six zero-pitch wrenches: statics by one 6×6 matrix, and what happens when it turns singular."
     exercises = (LegLength(), LegWrench(), LegRate(), Mobility())

@@ -1,4 +1,4 @@
-"""Lesson 10: wrenches — F = (m, f) with m = q × f, the wrench's pitch, and Poinsot's central axis."""
+"""Lesson 12: wrenches — F = (m, f) with m = q × f, the wrench's pitch, and Poinsot's central axis."""
 
 from __future__ import annotations
 
@@ -117,7 +117,7 @@ class CentralAxis(Exercise):
 
 class Wrenches(Lesson):
     id = "wrenches"
-    number = 10
+    number = 12
     title = "Wrenches"
     summary = "A force on its line plus a couple make a wrench F = (m, f): a screw with a central axis and a pitch."
     exercises = (ForceWrench(), WrenchPitch(), CentralAxis())

@@ -1,4 +1,4 @@
-"""Lesson 11: power and reciprocity — P = ω·m + v·f, reciprocal screws, joint constraints as reciprocal wrenches."""
+"""Lesson 13: power and reciprocity — P = ω·m + v·f, reciprocal screws, joint constraints as reciprocal wrenches."""
 
 from __future__ import annotations
 
@@ -154,7 +154,7 @@ class ConstraintWrench(Exercise):
 
 class PowerReciprocity(Lesson):
     id = "power-reciprocity"
-    number = 11
+    number = 13
     title = "Power and reciprocity"
     summary = "A wrench does work ω·m + v·f on a twist; when that is zero the screws are reciprocal: joint constraints."
     exercises = (PowerOfAForce(), ReciprocalPitch(), ConstraintWrench())

@@ -1,4 +1,4 @@
-"""Lesson 12: statics — the joint torques τ = Jᵀ F that hold a wrench at the tool."""
+"""Lesson 14: statics — the joint torques τ = Jᵀ F that hold a wrench at the tool."""
 
 from __future__ import annotations
 
@@ -164,7 +164,7 @@ class WrenchFromTorques(Exercise):
 
 class Statics(Lesson):
     id = "statics"
-    number = 12
+    number = 14
     title = "Statics: τ = Jᵀ F"
     summary = "The joint torques that hold a wrench at the tool are τ = Jᵀ(θ) F: each is a joint screw ∘ the wrench."
     exercises = (TipForceTorques(), PayloadTorques(), WrenchFromTorques())
