@@ -83,6 +83,7 @@ class Page:
     order: int = 100
     description: str = ""
     shared: bool = True  # False: a page of the teacher's console, never opened in a student's tab
+    control_width: str = "medium"  # viser's panel width while this page is open: "small", "medium" or "large"
 
     def __init__(self, client: viser.ClientHandle, app: App | None = None, **params: Any):
         self.client = client

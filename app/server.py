@@ -97,8 +97,12 @@ class App:
         for client in self.server.get_clients().values():
             self._tell(client)
 
+    @staticmethod
+    def _theme(client: viser.ClientHandle, control_width: str) -> None:
+        client.gui.configure_theme(show_share_button=False, control_width=control_width)
+
     def _on_connect(self, client: viser.ClientHandle) -> None:
-        client.gui.configure_theme(show_share_button=False, control_width="medium")
+        self._theme(client, "medium")
         client.scene.configure_environment_map(None)
         try:
             self.learners.identify(client)  # (a pool thread: it may wait for the browser's answer)
@@ -142,6 +146,9 @@ class App:
             if nav is not None:
                 nav.remove()
             with client.atomic():
+                width = PAGES[key].control_width
+                if width != (old.control_width if old is not None else "medium"):
+                    self._theme(client, width)  # a lesson reads in a wider panel
                 if key != "home" and (self.gate is None or self.gate(client, "home")):
                     nav = client.gui.add_button("Home", icon=viser.Icon.HOME)
                     nav.on_click(guarded(client, lambda _: self.open(client, "home"), title="Could not go home"))

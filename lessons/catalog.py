@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import importlib
 import pkgutil
+import re
 from functools import lru_cache
 
 from .lesson import Lesson
@@ -66,3 +67,31 @@ def neighbours(lesson_id: str) -> tuple[type[Lesson] | None, type[Lesson] | None
     all_ = lessons()
     i = [c.id for c in all_].index(get(lesson_id).id)
     return (all_[i - 1] if i > 0 else None, all_[i + 1] if i + 1 < len(all_) else None)
+
+
+_REFERENCE = re.compile(r"\{([Ll])esson:([a-z0-9-]+)\}")
+
+
+def references(text: str) -> list[str]:
+    """The ids named by `{lesson:ID}` references in a text, in order."""
+    return [m.group(2) for m in _REFERENCE.finditer(text)]
+
+
+def expand(text: str) -> str:
+    """`{lesson:ID}` → "lesson N" (`{Lesson:ID}` → "Lesson N"), N the lesson's number; ValueError for an
+    unknown id. Lessons refer to each other by id, so renumbering the course cannot leave a wrong number."""
+
+    def number(m: re.Match) -> str:
+        return f"{m.group(1)}esson {get(m.group(2)).number}"
+
+    return _REFERENCE.sub(number, text)
+
+
+def needs_line(cls: type[Lesson]) -> str:
+    """The "You need" line that opens a lesson: the earlier lessons it builds on (markdown)."""
+    parts = [cls.prerequisites] if cls.prerequisites else []
+    parts += [f"lesson {get(i).number} ({get(i).title})" for i in cls.needs]
+    if not parts:
+        return ""
+    listed = parts[0] if len(parts) == 1 else ", ".join(parts[:-1]) + " and " + parts[-1]
+    return f"**You need:** {listed}."

@@ -12,14 +12,15 @@ import numpy as np
 from screwlab.learners import markdown_text
 from screwlab.page import Page, register_page
 
-from . import catalog, mathtext, progress
+from . import catalog, conventions, mathtext, progress
 from .exercise import Exercise
 from .lesson import Lesson
 
 
 def _safe(markdown_with_latex: str) -> str:
-    """Render trusted markdown+LaTeX (lesson text, prompts, feedback built from our own strings)."""
-    return mathtext.render(markdown_with_latex)
+    """Render trusted markdown+LaTeX (lesson text, prompts, feedback built from our own strings), with the
+    `{lesson:ID}` references numbered."""
+    return mathtext.render(catalog.expand(markdown_with_latex))
 
 
 @register_page
@@ -113,6 +114,33 @@ class ExerciseView:
         (self.hint if kind == "hint" else self.solution).visible = True
 
 
+@register_page
+class ConventionsPage(Page):
+    """The course's symbols and conventions (lessons.conventions), with a way back to the lesson."""
+
+    key = "conventions"
+    title = "Conventions and symbols"
+    control_width = "large"
+
+    def __init__(self, client, app=None, back: str | None = None, **params):
+        super().__init__(client, app, back=back, **params)
+        self.back = catalog.get(back) if back else None
+        with self.panel:
+            if self.back is not None:
+                label = f"◀ back to {self.back.number}. {self.back.title}"
+                self.back_button = self.on(self.gui.add_button(label), lambda _: self.go_back())
+            self.contents_button = self.on(self.gui.add_button("Contents"), lambda _: self._open("lessons"))
+            self.table = self.gui.add_markdown(_safe(conventions.markdown()))
+
+    def _open(self, key: str, **params) -> None:
+        if self.app is None:
+            raise RuntimeError("no app to open pages with")
+        self.app.open(self.client, key, **params)
+
+    def go_back(self) -> None:
+        self._open("lesson", id=self.back.id)
+
+
 _open_lessons: dict[int, Lesson] = {}
 _watched_servers: set[int] = set()
 
@@ -138,6 +166,7 @@ class LessonPage(Page):
 
     key = "lesson"
     title = "Lesson"
+    control_width = "large"  # a reading column, not viser's narrow default
 
     def __init__(
         self, client, app=None, id: str | None = None, seed: int | None = None, exercise: str | None = None, **params
@@ -154,6 +183,10 @@ class LessonPage(Page):
         self.lesson: Lesson | None = None
         with self.panel:
             self.contents_button = self.on(self.gui.add_button("Contents"), lambda _: self.go("lessons"))
+            self.conventions_button = self.on(
+                self.gui.add_button("Conventions and symbols", hint="what every symbol of the course means"),
+                lambda _: self.go("conventions", back=self.lesson_cls.id),
+            )
             if self.previous is not None:
                 label = f"◀ {self.previous.number}. {self.previous.title}"
                 self.previous_button = self.on(self.gui.add_button(label), lambda _: self.go_lesson(self.previous))
@@ -163,6 +196,16 @@ class LessonPage(Page):
             self.progress_md = self.gui.add_markdown("")
             tabs = self.gui.add_tab_group()
             with tabs.add_tab("Text"):
+                self.needs = self.gui.add_markdown(_safe(catalog.needs_line(self.lesson_cls)))
+                self.need_buttons = {
+                    i: self.on(
+                        self.gui.add_button(
+                            f"{catalog.get(i).number}. {catalog.get(i).title}", hint="open that lesson"
+                        ),
+                        lambda _, i=i: self.go("lesson", id=i),
+                    )
+                    for i in self.lesson_cls.needs
+                }
                 self.text = self.gui.add_markdown(_safe(self.lesson_cls.text))
             with tabs.add_tab("Scene"):
                 self.lesson = self.lesson_cls(
