@@ -1,4 +1,4 @@
-"""The first lessons' answers, checked against independent derivations (not screwcore's own formulas)."""
+"""Lessons 1–4: the answers, checked against independent derivations (not screwcore's own formulas)."""
 
 from __future__ import annotations
 
@@ -12,6 +12,7 @@ from screwlab.lessons.course import l01_chasles as l1
 from screwlab.lessons.course import l02_twists as l2
 from screwlab.lessons.course import l03_pitch as l3
 from screwlab.lessons.course import l04_velocity_field as l4
+from screwlab.lessons.latexfmt import typed
 
 SEEDS = range(10)
 
@@ -60,18 +61,32 @@ def test_axis_point_is_on_the_axis_and_closest_to_the_origin():
         assert abs(q @ w) < 1e-9
 
 
-def test_chasles_answers_reproduce_the_generating_screw():
-    for p in _draws(l1.AngleAndSlide()):
-        np.testing.assert_allclose(l1.AngleAndSlide().answer(p), [p["angle"], p["slide"]], atol=1e-9)
-        np.testing.assert_allclose(l1.ChaslesAxisPoint().answer(p), p["q"], atol=1e-9)
-    for p in _draws(l1.ExponentialCoordinates()):
-        St = l1.ExponentialCoordinates().answer(p)
-        T1 = l1.screw_pose(p["s"], p["q"], p["angle"], p["slide"])
-        # rotation part by Rodrigues, independent of the se(3) exponential
-        th = np.linalg.norm(St[:3])
-        K = sc.skew(St[:3] / th)
-        np.testing.assert_allclose(np.eye(3) + math.sin(th) * K + (1 - math.cos(th)) * K @ K, T1[:3, :3], atol=1e-9)
-        assert 0 < th <= math.pi + 1e-12
+def test_chasles_pitch_is_the_slide_per_radian():
+    ex = l1.PitchOfAMotion()
+    for p in _draws(ex):
+        assert ex.answer(p) == pytest.approx(p["slide"] / (p["deg"] * math.pi / 180), abs=1e-12)
+        assert ex.check(f"{p['slide']}/({p['deg']} deg)", p).correct  # as a student may type it
+
+
+def test_chasles_point_turns_about_the_axis_and_slides():
+    """Rotate a − q about the axis with scipy's rotation vectors (not screwcore), add q and the slide."""
+    from scipy.spatial.transform import Rotation
+
+    ex = l1.WhereAPointGoes()
+    for p in _draws(ex):
+        R = Rotation.from_rotvec(p["s"] * p["angle"]).as_matrix()
+        want = p["q"] + R @ (p["a"] - p["q"]) + p["slide"] * p["s"]
+        np.testing.assert_allclose(ex.answer(p), want, atol=1e-12)
+        # the slide is the same for every body point: the along-axis component of its displacement
+        assert (ex.answer(p) - p["a"]) @ p["s"] == pytest.approx(p["slide"], abs=1e-12)
+
+
+def test_chasles_translation_axis_is_the_unit_displacement():
+    ex = l1.TranslationAxis()
+    for p in _draws(ex):
+        d = p["p"]
+        np.testing.assert_allclose(ex.answer(p), d / math.sqrt(d @ d), atol=1e-12)
+        assert ex.check(typed(d), p).mistake == "not-unit"
 
 
 def test_chasles_scene_screw_carries_T0_to_T1():

@@ -1,5 +1,6 @@
-"""Lessons 5–8 (exponential, POE, adjoint, Jacobian): answers checked against independent derivations
-(scipy rotations and matrix exponentials, planar trigonometry, finite differences), not screwcore's formulas."""
+"""Lessons 5, 6, 7 and 9 (exponential and logarithm, POE, adjoint, Jacobian): answers checked against independent
+derivations (scipy rotations and matrix exponentials, planar trigonometry, finite differences), not screwcore's
+formulas."""
 
 from __future__ import annotations
 
@@ -149,3 +150,19 @@ def test_the_worked_example_of_lesson_8():
     p = {"L": np.ones(3), "theta": np.array([0, math.pi / 2, 0]), "rates": np.array([0.0, 0.0, 1.0])}
     np.testing.assert_allclose(l9.TwistFromRates().answer(p), [0, 0, 1, 1, -1, 0], atol=1e-12)
     np.testing.assert_allclose(l9.ToolVelocity().answer(p), [-1, 0, 0], atol=1e-12)
+
+
+def test_the_logarithm_exercises_moved_from_lesson_1_reproduce_the_generating_screw():
+    """θ, d and q are the numbers the pose was made from; Sθ exponentiates back (scipy's expm, not screwcore)."""
+    from scipy.linalg import expm
+
+    for p in _draws(l5.AngleAndSlide()):
+        np.testing.assert_allclose(l5.AngleAndSlide().answer(p), [p["angle"], p["slide"]], atol=1e-9)
+        np.testing.assert_allclose(l5.ChaslesAxisPoint().answer(p), p["q"], atol=1e-9)
+    ex = l5.ExponentialCoordinates()
+    for p in _draws(ex):
+        St = ex.answer(p)
+        np.testing.assert_allclose(
+            expm(_twist_matrix(St)), l5.screw_pose(p["s"], p["q"], p["angle"], p["slide"]), atol=1e-9
+        )
+        assert 0 < np.linalg.norm(St[:3]) <= math.pi + 1e-12

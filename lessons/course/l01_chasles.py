@@ -8,16 +8,21 @@ import numpy as np
 
 import screwcore as sc
 from screwlab.lessons import params as rp
-from screwlab.lessons.course._kinematics import screw_pose, yaw_tilt_pose
+from screwlab.lessons.course._kinematics import angle_tex, screw_pose, translation, yaw_tilt_pose
 from screwlab.lessons.exercise import Exercise
-from screwlab.lessons.latexfmt import TWIST, XYZ, mat, num, vec
+from screwlab.lessons.latexfmt import XYZ, num, vec
 from screwlab.lessons.lesson import Lesson
 from screwlab.primitives import FrameView, PolylineView, ScrewAxisView
 
 ANGLES = (math.pi / 2, math.pi / 3, 2 * math.pi / 3, math.pi / 4, math.pi / 6)
+TURNS_DEG = (30.0, 45.0, 60.0, 90.0, 120.0, 135.0)  # below 180°: a half turn has no sign of pitch
+SLIDES = (0.25, 0.5, 1.0, 1.5, 2.0, -0.5, -1.0)
+# integer vectors of integer length: directions a student can make unit by hand
+PYTHAGOREAN = ((0, 3, 4), (3, 0, 4), (1, 2, 2), (2, 1, 2), (2, 2, 1), (2, 3, 6), (6, 2, 3), (4, 4, 7), (2, 6, 9))
 
 
 def _pose_params(rng) -> dict:
+    """A screw motion: the axis along ±x, ±y or ±z through an integer point q, an angle and a slide."""
     s = rp.axis(rng)
     return {
         "s": s,
@@ -27,102 +32,108 @@ def _pose_params(rng) -> dict:
     }
 
 
-def _given(p) -> str:
-    return (
-        f"The body frame moves from $T_0 = I$ to $$T_1 = {mat(screw_pose(p['s'], p['q'], p['angle'], p['slide']))}.$$"
-    )
-
-
-class AngleAndSlide(Exercise):
-    key = "angle-slide"
-    title = "Angle and slide"
-    labels = (r"\theta", "d")
+class PitchOfAMotion(Exercise):
+    key = "pitch"
+    title = "The pitch of a screw motion"
+    per_radian = (0,)
 
     def params(self, rng):
-        return _pose_params(rng)
+        return {"deg": rp.choice(rng, TURNS_DEG), "slide": rp.choice(rng, SLIDES)}
 
     def prompt(self, p):
         return (
-            _given(p) + " As one screw motion it turns by $\\theta \\in (0, \\pi]$ about an axis and slides $d$ along "
-            "it, in the axis direction $\\hat\\omega$ that makes $\\theta$ positive. Find $(\\theta, d)$ "
-            "($\\theta$ in radians; `pi/3` is accepted)."
+            f"A body turns by ${num(p['deg'])}°$ about a fixed line and, in the same motion, slides "
+            f"${num(p['slide'])}$ m along it (a positive slide goes the way the turn's axis points). What is the "
+            "pitch $h$ of this screw motion, in metres per radian?"
         )
 
     def answer(self, p):
-        S_theta = sc.log_se3(screw_pose(p["s"], p["q"], p["angle"], p["slide"]))
-        theta = np.linalg.norm(S_theta[:3])
-        return np.array([theta, S_theta[:3] @ S_theta[3:] / theta])
+        T = screw_pose(np.array([0.0, 0.0, 1.0]), np.zeros(3), math.radians(p["deg"]), p["slide"])
+        return np.float64(sc.pitch(sc.log_se3(T)))
 
     def hint(self, p):
-        return (
-            r"$\operatorname{tr} R = 1 + 2\cos\theta$ gives $\theta$; the axis direction $\hat\omega$ is the "
-            r"rotation axis of $R$; the slide is the part of the translation along it: $d = \hat\omega \cdot p$."
-        )
+        return r"The pitch is the slide per radian turned, $h = d/\theta$, with $\theta$ in radians ($180° = \pi$)."
 
     def solution(self, p):
-        theta, d = self.answer(p)
+        theta = math.radians(p["deg"])
         return (
-            f"$\\cos\\theta = (\\operatorname{{tr}}R - 1)/2 = {num(math.cos(theta))}$, so $\\theta = {num(theta)}$; "
-            f"the axis direction is $\\hat\\omega = {vec(p['s'])}$ and $d = \\hat\\omega\\cdot p = {num(d)}$: "
-            f"$(\\theta, d) = ({num(theta)}, {num(d)})$."
+            f"$\\theta = {num(p['deg'])}° = {angle_tex(theta)} = {num(theta)}$ rad and $d = {num(p['slide'])}$ m, so "
+            f"$h = d/\\theta = {num(p['slide'])}/{num(theta)} = {num(self.answer(p))}$ m/rad."
         )
 
 
-class ChaslesAxisPoint(Exercise):
-    key = "axis-point"
-    title = "The axis of the displacement"
+class WhereAPointGoes(Exercise):
+    key = "where-a-point-goes"
+    title = "Where the screw takes a point"
     labels = XYZ
 
     def params(self, rng):
-        return _pose_params(rng)
-
-    def prompt(self, p):
-        return _given(p) + " Find the point of its screw axis closest to the origin."
-
-    def answer(self, p):
-        return sc.screw_axis(sc.log_se3(screw_pose(p["s"], p["q"], p["angle"], p["slide"]))).point
-
-    def hint(self, p):
-        return (
-            r"The axis points $q$ are moved only along the axis: $Rq + p = q + d\hat\omega$. Write $p_\perp$ "
-            r"for the part of $p$ perpendicular to $\hat\omega$ and solve $(I - R)\,q = p_\perp$ with "
-            r"$q \perp \hat\omega$."
-        )
-
-    def solution(self, p):
-        return (
-            f"With $\\hat\\omega = {vec(p['s'])}$, solving $(I - R)q = p_\\perp$ in the plane perpendicular to "
-            f"$\\hat\\omega$ gives $q = {vec(self.answer(p))}$."
-        )
-
-
-class ExponentialCoordinates(Exercise):
-    key = "log"
-    title = "Exponential coordinates"
-    labels = TWIST
-
-    def params(self, rng):
         p = _pose_params(rng)
-        p["slide"] = 0.0 if rng.random() < 0.5 else p["slide"]
+        p["angle"] = rp.choice(rng, (math.pi / 2, -math.pi / 2, math.pi))
+        p["a"] = rp.integers(rng, -1, 2, nonzero=True)
         return p
 
+    def pose(self, p) -> np.ndarray:
+        return screw_pose(p["s"], p["q"], p["angle"], p["slide"])
+
     def prompt(self, p):
+        turn = {90.0: "a quarter turn (90°)", -90.0: "a quarter turn back (−90°)", 180.0: "a half turn (180°)"}
         return (
-            _given(p) + " Find its exponential coordinates $S\\theta = (\\hat\\omega\\theta, v\\theta)$, "
-            "the vector with $T_1 = e^{[S]\\theta}$ and $\\theta \\in (0, \\pi]$."
+            f"A body turns by {turn[round(math.degrees(p['angle']))]} about the line through $q = {vec(p['q'])}$ "
+            f"along $\\hat\\omega = {vec(p['s'])}$ (right-hand rule) and slides ${num(p['slide'])}$ m along "
+            f"$\\hat\\omega$. Where does its point at $a = {vec(p['a'])}$ end up?"
         )
 
     def answer(self, p):
-        return sc.log_se3(screw_pose(p["s"], p["q"], p["angle"], p["slide"]))
+        return (self.pose(p) @ np.append(p["a"], 1.0))[:3]
 
     def hint(self, p):
         return (
-            r"Find $\theta$, $\hat\omega$, the slide $d$ and the axis point $q$ first (the other exercises); "
-            r"then $S = (\hat\omega, -\hat\omega\times q + h\hat\omega)$ with $h = d/\theta$."
+            r"Split $a - q$ into the part along $\hat\omega$, which only slides, and the part across the axis, "
+            r"which turns in the plane perpendicular to $\hat\omega$ (a quarter turn takes $u$ to "
+            r"$\hat\omega\times u$). Add $q$ and the slide $d\,\hat\omega$ back."
         )
 
     def solution(self, p):
-        return f"$S\\theta = {vec(self.answer(p))}$ (check: $e^{{[S]\\theta}} = T_1$)."
+        s, r = p["s"], p["a"] - p["q"]
+        along, across = (r @ s) * s, r - (r @ s) * s
+        turned = (self.pose(p)[:3, :3] @ across).round(12) + 0.0
+        return (
+            f"$a - q = {vec(r)}$: along the axis ${vec(along)}$, across it ${vec(across)}$, which the turn takes "
+            f"to ${vec(turned)}$. So $a' = q + {vec(along)} + {vec(turned)} + {num(p['slide'])}\\,\\hat\\omega = "
+            f"{vec(self.answer(p))}$."
+        )
+
+
+class TranslationAxis(Exercise):
+    key = "translation-direction"
+    title = "A translation as a screw"
+    labels = (r"\hat s_x", r"\hat s_y", r"\hat s_z")
+    unit = True
+
+    def params(self, rng):
+        d = np.array(PYTHAGOREAN[rng.integers(len(PYTHAGOREAN))], dtype=float)
+        d = rng.permutation(d) * rng.choice([-1.0, 1.0], 3)
+        return {"p": d}
+
+    def prompt(self, p):
+        return (
+            f"A body moves without turning: every one of its points moves by ${vec(p['p'])}$ m. As a screw motion "
+            "it has pitch $h = \\infty$ and its axis is only a direction. Which unit vector $\\hat s$ is it?"
+        )
+
+    def answer(self, p):
+        return sc.screw_axis(sc.log_se3(translation(p["p"]))).direction
+
+    def hint(self, p):
+        return r"The slide is the whole displacement: $\hat s$ points along it and has length 1."
+
+    def solution(self, p):
+        n = float(np.linalg.norm(p["p"]))
+        return (
+            f"$|{vec(p['p'])}| = \\sqrt{{{num(n * n)}}} = {num(n)}$, so $\\hat s = {vec(p['p'])}/{num(n)} = "
+            f"{vec(self.answer(p))}$, and the slide is $d = {num(n)}$ m."
+        )
 
 
 class Chasles(Lesson):
@@ -130,33 +141,60 @@ class Chasles(Lesson):
     number = 1
     title = "Chasles–Mozzi: every displacement is a screw"
     summary = "Any move of a rigid body from one pose to another is one turn about, and slide along, one axis."
-    exercises = (AngleAndSlide(), ChaslesAxisPoint(), ExponentialCoordinates())
+    prerequisites = "vectors, the dot and cross products, and rotation matrices"
+    exercises = (PitchOfAMotion(), WhereAPointGoes(), TranslationAxis())
     duration = 4.0
     text = r"""
-Place a rigid body somewhere, then somewhere else. However the move was really made, the same
-final pose is reached by one single **screw motion**: turning by an angle $\theta$ about one
-fixed line (the screw axis) while sliding along that same line by a distance $d$. This is the
-theorem of Chasles and Mozzi. The ratio $h = d/\theta$ is the **pitch** of the screw.
+Put a rigid body somewhere, then move it somewhere else, by any route you like. The theorem of Chasles
+and Mozzi says that the same final pose can always be reached by one simple motion: a **screw motion**,
+turning about one fixed line while sliding along that same line.
 
-Poses are $4\times4$ matrices $T = \begin{bmatrix} R & p \\ 0 & 1 \end{bmatrix}$. The move from
-$T_0$ to $T_1$, seen in the starting frame, is $T_0^{-1}T_1$, and its matrix logarithm gives the
-screw:
+### The theorem
 
-$$T_0^{-1} T_1 = e^{[S]\theta}, \qquad S\theta = \log\left(T_0^{-1}T_1\right) = (\hat\omega\theta,\ v\theta).$$
+Every rigid displacement is a turn by an angle $\theta$ about a line, the **screw axis**, together with a
+slide by a distance $d$ along it. Their ratio is the **pitch** of the screw:
 
-Here $\hat\omega$ is the unit direction of the axis, $\theta = |\hat\omega\theta|$ the angle and
-$h = \hat\omega\cdot v$ the pitch. Walking along the screw is then
-$T(t) = T_0\, e^{[S]\theta t}$ for $t$ from $0$ to $1$: each point of the body follows a helix
-about the axis, and points on the axis slide straight along it.
+$$h = \frac{d}{\theta} \quad \text{(metres per radian)}.$$
 
-Two special cases: if $R_0 = R_1$ the move is a pure translation, the angle is $0$ and the pitch
-is infinite (the axis has gone off to infinity; lesson 3); if the move has no slide ($d = 0$),
-it is a pure rotation about the axis, pitch $0$.
+The route the body really took does not matter: only where it started and where it ended.
 
-**In the scene:** the frames $T_0$ and $T_1$ (set $T_1$ with the sliders); the orange box walks
-along the screw from one to the other (press *play* or drag *time*). The line is the screw axis,
-coloured by its pitch (blue: zero, orange: positive, purple: negative; a pure translation shows
-as a green arrow, a direction only), and the grey curve is the helix traced by the box's origin.
+### Poses
+
+A pose says where a body is and how it is turned. It is written as one $4\times4$ matrix, with the
+rotation $R$ of the body's axes and the position $p$ of its origin:
+
+$$T = \begin{bmatrix} R & p \\ 0 & 1 \end{bmatrix}.$$
+
+The body starts at $T_0$ and ends at $T_1$. Somewhere there is a line that the displacement only slides
+along itself, and finding it is the whole content of the theorem.
+
+### Why there is an axis
+
+Euler's theorem gives the direction: a rotation of the axes, $R_1R_0^{\mathsf T}$, always turns about one
+direction $\hat\omega$ by one angle $\theta$. Every body point then moves by the same amount along
+$\hat\omega$, since the turn does not change the component along its own axis. That common amount is the
+slide, and any point of the body gives it:
+
+$$d = \hat\omega\cdot(a_1 - a_0) \quad \text{for every body point } a.$$
+
+What is left of each point's motion lies across $\hat\omega$, and there a turn by $\theta$ about a
+well-placed parallel line does it all: that line is the screw axis. Points on it only slide along it;
+every other point follows a piece of a helix around it.
+
+### Two special cases
+
+$$d = 0:\ \text{a pure rotation},\ h = 0; \qquad \theta = 0:\ \text{a pure translation},\ h = \infty .$$
+
+A pure translation has no axis in the plain sense: its "axis" keeps only a direction, that of the
+displacement, as if the line had gone off to infinity. A pure rotation is a hinge.
+
+### In the scene
+
+The frames $T_0$ and $T_1$ (set $T_1$ with the sliders) and the orange box walking along the screw from
+one to the other (tick *play* or drag *time*). The line is the screw axis, coloured by its pitch as
+everywhere in screwlab: blue for zero, orange for a positive and purple for a negative pitch; a pure
+translation is green and drawn as a direction only. The grey curve is the helix the box's origin traces.
+Try $T_1$ with no turn, then with no slide along the axis.
 """
 
     T0 = sc.exp_se3(np.array([0.0, 0.0, -0.5, -1.0, -0.5, 0.0]))
@@ -195,10 +233,14 @@ as a green arrow, a direction only), and the grey curve is the helix traced by t
         theta = float(np.linalg.norm(S_theta[:3]))
         self.axis.update(ax, anchor=self.T0[:3, 3])
         if math.isinf(ax.pitch):
-            what = f"pure translation by $d = {num(ax.magnitude, 3)}$ m: $\\theta = 0$, $h = \\infty$"
+            what = (
+                f"a pure translation: $\\theta = 0$, slide $d = {num(ax.magnitude, 3)}$ m along "
+                f"${vec(ax.direction, 2)}$, $h = \\infty$"
+            )
         else:
             what = (
-                f"$\\theta = {num(theta, 3)}$ rad, $d = h\\theta = {num(ax.pitch * theta, 3)}$ m, "
-                f"$h = {num(ax.pitch, 3)}$ m/rad  \naxis through ${vec(ax.point, 2)}$ along ${vec(ax.direction, 2)}$"
+                f"turn $\\theta = {num(theta, 3)}$ rad $= {num(math.degrees(theta), 1)}°$, slide "
+                f"$d = {num(ax.pitch * theta, 3)}$ m, pitch $h = d/\\theta = {num(ax.pitch, 3)}$ m/rad  \n"
+                f"axis through ${vec(ax.point, 2)}$ along $\\hat\\omega = {vec(ax.direction, 2)}$"
             )
-        self.show(self.values, f"$\\log(T_0^{{-1}}T_1) = {vec(S_theta, 3)}$  \n{what}")
+        self.show(self.values, what)

@@ -1,4 +1,5 @@
-"""Lesson 5: the exponential map exp([S]θ) — Rodrigues' formula, small angles, finite screw displacements."""
+"""Lesson 5: the exponential map exp([S]θ) and its inverse — Rodrigues' formula, finite screw displacements, the
+logarithm of a pose (lesson 1's screw, computed), small angles."""
 
 from __future__ import annotations
 
@@ -9,9 +10,9 @@ import numpy as np
 import screwcore as sc
 from screwcore import geometry
 from screwlab.lessons import params as rp
-from screwlab.lessons.course._kinematics import angle_tex
+from screwlab.lessons.course._kinematics import angle_tex, screw_pose
 from screwlab.lessons.exercise import Exercise
-from screwlab.lessons.latexfmt import XYZ, mat, num, vec
+from screwlab.lessons.latexfmt import TWIST, XYZ, mat, num, vec
 from screwlab.lessons.lesson import Lesson
 from screwlab.primitives import FrameView, PolylineView, ScrewAxisView, palette
 
@@ -75,12 +76,11 @@ class ScrewDisplacement(Exercise):
 
     def params(self, rng):
         s = rp.axis(rng)
-        return {
-            "s": s,
-            "q": rp.perpendicular_point(rng, s, -2, 2),
-            "h": rp.choice(rng, PITCHES),
-            "theta": rp.choice(rng, ANGLES),
-        }
+        q = rp.perpendicular_point(rng, s, -2, 2)
+        h = rp.choice(rng, PITCHES)
+        if not np.any(q) and h == 0:  # a hinge through the origin leaves the origin where it is
+            h = 0.5
+        return {"s": s, "q": q, "h": h, "theta": rp.choice(rng, ANGLES)}
 
     def twist(self, p) -> np.ndarray:
         return sc.twist_from_screw(p["q"], p["s"], p["h"], 1.0)
@@ -115,11 +115,10 @@ class FirstOrder(Exercise):
     labels = XYZ
 
     def params(self, rng):
-        return {
-            "V": rp.integers(rng, -2, 2, 6, nonzero=True),
-            "p": rp.integers(rng, -2, 2, nonzero=True),
-            "eps": rp.choice(rng, [0.1, 0.05, 0.2]),
-        }
+        while True:
+            V, p = rp.integers(rng, -2, 2, 6, nonzero=True), rp.integers(rng, -2, 2, nonzero=True)
+            if np.any(sc.point_velocity(V, p)):  # a point at rest would not move at all
+                return {"V": V, "p": p, "eps": rp.choice(rng, [0.1, 0.05, 0.2])}
 
     def prompt(self, p):
         return (
@@ -149,57 +148,241 @@ class FirstOrder(Exercise):
         )
 
 
+LOG_ANGLES = (math.pi / 2, math.pi / 3, 2 * math.pi / 3, math.pi / 4, math.pi / 6)
+
+
+def _pose_params(rng) -> dict:
+    """A screw motion from T₀ = I: the axis along ±x, ±y or ±z through an integer point q ≠ 0, an angle in
+    (0, π) and a slide."""
+    s = rp.axis(rng)
+    q = rp.perpendicular_point(rng, s, -2, 2)
+    while not np.any(q):
+        q = rp.perpendicular_point(rng, s, -2, 2)
+    return {
+        "s": s,
+        "q": q,
+        "angle": rp.choice(rng, LOG_ANGLES),
+        "slide": rp.choice(rng, [-1.0, -0.5, 0.5, 1.0, 2.0]),
+    }
+
+
+def _pose(p) -> np.ndarray:
+    return screw_pose(p["s"], p["q"], p["angle"], p["slide"])
+
+
+def _given(p) -> str:
+    return f"A body frame moves from $T_0 = I$ to $$T_1 = {mat(_pose(p))}.$$"
+
+
+def _angle_axis_working(p) -> str:
+    """θ from the trace, ω̂ from the skew part of R (θ ∈ (0, π)), as LaTeX."""
+    R = _pose(p)[:3, :3]
+    tr = float(np.trace(R))
+    theta = math.acos(max(-1.0, min(1.0, (tr - 1) / 2)))
+    w = sc.unskew((R - R.T) / (2 * math.sin(theta)))
+    return (
+        f"$\\operatorname{{tr}}R = {num(tr)}$, so "
+        f"$\\cos\\theta = (\\operatorname{{tr}}R - 1)/2 = {num(math.cos(theta))}$ and "
+        f"$\\theta = {angle_tex(theta)} = {num(theta)}$; $(R - R^{{\\mathsf T}})/(2\\sin\\theta) = "
+        f"{mat(sc.skew(w))}$ is $[\\hat\\omega]$ with $\\hat\\omega = {vec(w)}$"
+    )
+
+
+class AngleAndSlide(Exercise):
+    key = "angle-slide"
+    title = "Angle and slide of a displacement"
+    labels = (r"\theta", "d")
+    angles = (0,)
+
+    def params(self, rng):
+        return _pose_params(rng)
+
+    def prompt(self, p):
+        return (
+            _given(p) + " As one screw motion it turns by $\\theta \\in (0, \\pi]$ about an axis along $\\hat\\omega$ "
+            "(the direction that makes $\\theta$ positive) and slides $d$ along $\\hat\\omega$. Find $(\\theta, d)$."
+        )
+
+    def answer(self, p):
+        S_theta = sc.log_se3(_pose(p))
+        theta = np.linalg.norm(S_theta[:3])
+        return np.array([theta, S_theta[:3] @ S_theta[3:] / theta])
+
+    def hint(self, p):
+        return (
+            r"$\operatorname{tr} R = 1 + 2\cos\theta$ gives $\theta$; the skew part "
+            r"$(R - R^{\mathsf T})/(2\sin\theta)$ is $[\hat\omega]$; "
+            r"the slide is the part of the translation along the axis, $d = \hat\omega\cdot p$."
+        )
+
+    def solution(self, p):
+        theta, d = self.answer(p)
+        t = _pose(p)[:3, 3]
+        return (
+            _angle_axis_working(p) + f"; $d = \\hat\\omega\\cdot p = {vec(p['s'])}\\cdot{vec(t)} = {num(d)}$. "
+            f"So $(\\theta, d) = ({num(theta)}, {num(d)})$."
+        )
+
+
+class ChaslesAxisPoint(Exercise):
+    key = "axis-point"
+    title = "The axis of a displacement"
+    labels = XYZ
+
+    def params(self, rng):
+        return _pose_params(rng)
+
+    def prompt(self, p):
+        return _given(p) + " Find the point of its screw axis nearest the origin."
+
+    def answer(self, p):
+        return sc.screw_axis(sc.log_se3(_pose(p))).point
+
+    def hint(self, p):
+        return (
+            r"Points $q$ of the axis only slide: $Rq + p = q + d\hat\omega$. With $p_\perp = p - d\hat\omega$, the "
+            r"part of $p$ across the axis, solve $(I - R)\,q = p_\perp$ with $q \perp \hat\omega$; its solution is "
+            r"$q = \tfrac12\big(p_\perp + \cot\tfrac\theta2\,\hat\omega\times p_\perp\big)$."
+        )
+
+    def solution(self, p):
+        T = _pose(p)
+        w, t = p["s"], T[:3, 3]
+        theta = p["angle"]
+        perp = t - (w @ t) * w
+        cot = 1 / math.tan(theta / 2)
+        return (
+            _angle_axis_working(p) + f". Then $d = \\hat\\omega\\cdot p = {num(w @ t)}$, "
+            f"$p_\\perp = {vec(perp)}$, $\\hat\\omega\\times p_\\perp = {vec(np.cross(w, perp))}$ and "
+            f"$\\cot\\tfrac\\theta2 = {num(cot)}$, so $q = \\tfrac12(p_\\perp + \\cot\\tfrac\\theta2\\,"
+            f"\\hat\\omega\\times p_\\perp) = {vec(self.answer(p))}$."
+        )
+
+
+class ExponentialCoordinates(Exercise):
+    key = "log"
+    title = "Exponential coordinates: the logarithm"
+    labels = TWIST
+
+    def params(self, rng):
+        p = _pose_params(rng)
+        p["slide"] = 0.0 if rng.random() < 0.5 else p["slide"]
+        return p
+
+    def prompt(self, p):
+        return (
+            _given(p) + " Find its exponential coordinates $S\\theta = (\\hat\\omega\\theta, v\\theta)$, "
+            "the vector with $T_1 = e^{[S]\\theta}$ and $\\theta \\in (0, \\pi]$."
+        )
+
+    def answer(self, p):
+        return sc.log_se3(_pose(p))
+
+    def hint(self, p):
+        return (
+            r"Find $\theta$, $\hat\omega$, the slide $d$ and the axis point $q$ first (the exercises before); "
+            r"then $S = (\hat\omega, v)$ with $v = -\hat\omega\times q + h\hat\omega$ and $h = d/\theta$."
+        )
+
+    def solution(self, p):
+        w, q, theta, d = p["s"], sc.screw_axis(self.answer(p)).point, p["angle"], p["slide"]
+        h = d / theta
+        v = -np.cross(w, q) + h * w
+        return (
+            _angle_axis_working(p) + f". The slide is $d = \\hat\\omega\\cdot p = {num(d)}$, so "
+            f"$h = d/\\theta = {num(h)}$, and the axis passes through $q = {vec(q)}$ (previous exercise). Then "
+            f"$v = -\\hat\\omega\\times q + h\\hat\\omega = {vec(-np.cross(w, q))} + {vec(h * w)} = {vec(v)}$ and "
+            f"$S\\theta = (\\hat\\omega\\theta, v\\theta) = {vec(self.answer(p))}$."
+        )
+
+
 class Exponential(Lesson):
     id = "exponential"
     number = 5
     title = "The exponential map"
-    summary = "exp([S]θ) turns a screw and an angle into a pose: Rodrigues' formula, small angles, finite screws."
-    exercises = (RodriguesRotation(), ScrewDisplacement(), FirstOrder())
+    summary = "exp([S]θ) turns a screw and an angle into a pose, and the logarithm finds the screw of a pose."
+    needs = ("chasles", "twists", "velocity-field")
+    exercises = (
+        RodriguesRotation(),
+        ScrewDisplacement(),
+        FirstOrder(),
+        AngleAndSlide(),
+        ChaslesAxisPoint(),
+        ExponentialCoordinates(),
+    )
     camera = ((4.0, -5.0, 3.5), (0.5, 0.0, 0.5))
     text = r"""
-A unit screw $S = (\omega, v)$ (with $|\omega| = 1$, or $\omega = 0$ and $|v| = 1$ for a translation)
-followed for an angle $\theta$ moves a body from the space frame to the pose
+A twist is a velocity; a screw followed for a while is a displacement. The exponential map turns the
+one into the other, and its inverse, the logarithm, finds the screw of any displacement: the axis, angle
+and slide of {lesson:chasles}, now computed.
 
-$$T = e^{[S]\theta} = I + [S]\theta + \frac{([S]\theta)^2}{2!} + \frac{([S]\theta)^3}{3!} + \cdots,$$
+### The exponential of a screw
 
-$$[S] = \begin{bmatrix} \lbrack\omega\rbrack & v \\ 0 & 0 \end{bmatrix},$$
+A unit screw $S = (\omega, v)$ ($\omega$ of length 1, or $\omega = 0$ and $v$ of length 1) followed for an
+angle $\theta$ moves a body from the space frame to the pose given by the matrix exponential
 
-where $[\omega]$ is the skew matrix with $[\omega]x = \omega\times x$. This is the matrix exponential;
-lesson 1 used its inverse, the logarithm. Moving along the screw from a pose $T_0$ instead gives
-$e^{[S]\theta}\,T_0$ (the screw in space coordinates) or $T_0\,e^{[S]\theta}$ (in body coordinates).
+$$T = e^{[S]\theta} = I + [S]\theta + \frac{([S]\theta)^2}{2!} + \cdots, \qquad
+[S] = \begin{bmatrix} \lbrack\omega\rbrack & v \\ 0 & 0 \end{bmatrix},$$
 
-**Rodrigues' formula.** For a unit $\omega$, $[\omega]^3 = -[\omega]$, so the powers repeat and the
-series collapses into sines and cosines:
+where $[\omega]$ is the skew matrix with $[\omega]x = \omega\times x$. Moving along the screw from a pose
+$T_0$ instead gives $e^{[S]\theta}\,T_0$ (the screw written in space coordinates) or $T_0\,e^{[S]\theta}$
+(written in body coordinates).
 
-$$e^{[\omega]\theta} = I + \sin\theta\,[\omega] + (1 - \cos\theta)\,[\omega]^2 ,$$
+### Rodrigues' formula
 
-$$e^{[S]\theta} = \begin{bmatrix} e^{[\omega]\theta} & G(\theta)\,v \\ 0 & 1 \end{bmatrix},$$
+For a unit $\omega$, $[\omega]^3 = -[\omega]$: the powers repeat, and the series folds into sines and
+cosines,
 
-$$G(\theta) = I\theta + (1 - \cos\theta)[\omega] + (\theta - \sin\theta)[\omega]^2 .$$
+$$e^{[\omega]\theta} = I + \sin\theta\,[\omega] + (1 - \cos\theta)\,[\omega]^2, \qquad
+e^{[S]\theta} = \begin{bmatrix} e^{[\omega]\theta} & G(\theta)\,v \\ 0 & 1 \end{bmatrix},$$
 
-For a translation ($\omega = 0$) all powers past the first vanish: $e^{[S]\theta}$ has $R = I$ and
-$p = v\theta$.
+with $G(\theta) = I\theta + (1 - \cos\theta)[\omega] + (\theta - \sin\theta)[\omega]^2$. For a translation
+($\omega = 0$) the series stops after two terms: $R = I$ and $p = v\theta$.
 
-**Finite screw displacements.** For the screw through $q$ along $\hat\omega$ with pitch $h$, so
-$v = -\hat\omega\times q + h\hat\omega$, the translation simplifies to
+### A finite screw displacement
+
+For the screw through $q$ along $\hat\omega$ with pitch $h$, so that $v = -\hat\omega\times q + h\hat\omega$
+({lesson:twists}), the translation simplifies:
 
 $$p = G(\theta)\,v = (I - R)\,q + h\theta\,\hat\omega .$$
 
-Example: the hinge along $z$ through $q = (1, 0, 0)$, $S = (0, 0, 1, 0, -1, 0)$, turned by
-$\theta = \pi/2$: $R$ turns $x$ into $y$, $Rq = (0, 1, 0)$, and the origin goes to
-$p = q - Rq = (1, -1, 0)$ (it swings a quarter turn about the axis, which is 1 m away). With pitch
-$h = 0.5$ m/rad it also rises $h\theta = 0.785$ m along $z$.
+The origin swings about the axis and slides $h\theta$ along it. Example: the hinge along $z$ through
+$q = (1, 0, 0)$, $S = (0, 0, 1, 0, -1, 0)$, turned by $\theta = \pi/2$: $R$ takes $x$ to $y$,
+$Rq = (0, 1, 0)$, and the origin goes to $p = q - Rq = (1, -1, 0)$. With pitch $h = 0.5$ m/rad it also
+rises $h\theta = 0.785$ m.
 
-**Small angles.** To first order, $e^{[S]\theta} \approx I + [S]\theta$: a point $p$ moves to
-$p + \theta\,(v + \omega\times p)$, that is $\theta$ times its velocity for the twist $S$. A twist is
-an infinitesimal screw displacement. The error is of order $\theta^2$, and $I + [\omega]\theta$ is
-not even a rotation: it stretches vectors perpendicular to $\omega$ by $\sqrt{1 + \theta^2}$.
+### The logarithm: from a pose back to its screw
 
-**In the scene:** the orange box and its frame sit at $e^{[S]\theta}$; at $\theta = 0$ they are the
-space frame. The blue line is the screw axis, the grey curve the helix of the box's origin. The thin
-outline is the box moved by the partial sum of the series instead (choose how many terms): with one
-term it drifts off and swells as $\theta$ grows, with more terms it closes on the exact box. Try a
-small $\theta$ with one term, then a half turn; set the pitch to 0 for a pure rotation.
+Given $T = (R, p)$ with $\theta \in (0, \pi)$, read the screw off in three steps:
+
+$$\cos\theta = \frac{\operatorname{tr}R - 1}{2}, \qquad [\hat\omega] = \frac{R - R^{\mathsf T}}{2\sin\theta},
+\qquad v = G(\theta)^{-1}p,$$
+
+with $G(\theta)^{-1} = \tfrac1\theta I - \tfrac12[\hat\omega] + \big(\tfrac1\theta - \tfrac12\cot\tfrac\theta2\big)
+[\hat\omega]^2$. Then $S\theta = (\hat\omega\theta, v\theta) = \log T$. The slide is $d = \hat\omega\cdot p$, the
+pitch $h = d/\theta$, and the axis point nearest the origin solves $(I - R)\,q = p - d\hat\omega$. For a move
+from $T_0$ to $T_1$ take the logarithm of $T_0^{-1}T_1$: this is the screw of {lesson:chasles}. Two
+cases need care: $R = I$ (a translation, $S\theta = (0, p)$) and $\theta = \pi$, where $R - R^{\mathsf T} = 0$ and
+$\hat\omega$ comes from $R + I = 2\hat\omega\hat\omega^{\mathsf T}$ instead.
+
+### Small angles
+
+To first order
+
+$$e^{[S]\theta} \approx I + [S]\theta :$$
+
+a point $p$ moves to $p + \theta\,(v + \omega\times p)$, $\theta$ times its velocity for the twist $S$
+({lesson:velocity-field}). A twist is an infinitesimal screw displacement. The error is of order $\theta^2$,
+and $I + [\omega]\theta$ is not even a rotation: it stretches vectors across $\omega$ by $\sqrt{1 + \theta^2}$.
+
+### In the scene
+
+The orange box and its frame sit at $e^{[S]\theta}$; at $\theta = 0$ they are the space frame. The line is
+the screw axis, coloured by its pitch as everywhere (orange for the positive pitch it starts with), and the
+grey curve is the helix of the box's origin. The purple outline is the box moved by a partial sum of the
+series instead (choose how many terms): with one term it drifts off and swells as $\theta$ grows, with
+more terms it closes in on the exact box. Try a small $\theta$ with one term, then a half turn; set the
+pitch to 0 for a pure rotation.
 """
 
     def build(self):
