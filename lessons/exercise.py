@@ -16,7 +16,7 @@ from typing import Any
 import numpy as np
 
 from .answers import AnswerError, describe_shape, parse_answer
-from .latexfmt import TWIST, WRENCH
+from .latexfmt import TWIST, WRENCH, vec
 
 Params = dict[str, Any]
 
@@ -117,16 +117,18 @@ class Exercise:
 
     def trivial(self, p: Params) -> str:
         """Why these parameters make a trivial question ('' if they do not): the answer is 0 (every component),
-        the identity, or one of the given arrays unchanged. Exercises may add their own reasons."""
+        the identity, or an array the prompt shows, unchanged. Exercises may add their own reasons."""
         want = np.asarray(self.answer(p), dtype=float)
         if want.size and np.all(np.abs(want) < 1e-9):
             return "the answer is zero"
         if want.ndim == 2 and want.shape[0] == want.shape[1] and np.allclose(want, np.eye(want.shape[0])):
             return "the answer is the identity"
-        for k, v in p.items():
-            v = np.asarray(v)
-            if want.ndim and v.shape == want.shape and v.dtype.kind in "fi" and np.allclose(v, want):
-                return f"the answer is the given {k}"
+        if want.ndim:
+            prompt = self.prompt(p)
+            for k, v in p.items():
+                v = np.asarray(v)
+                if v.shape == want.shape and v.dtype.kind in "fi" and np.allclose(v, want) and vec(v) in prompt:
+                    return f"the answer is the given {k}"
         return ""
 
     def expected(self, p: Params) -> str:

@@ -68,10 +68,13 @@ class WhereAPointGoes(Exercise):
     labels = XYZ
 
     def params(self, rng):
-        p = _pose_params(rng)
-        p["angle"] = rp.choice(rng, (math.pi / 2, -math.pi / 2, math.pi))
-        p["a"] = rp.integers(rng, -1, 2, nonzero=True)
-        return p
+        while True:
+            p = _pose_params(rng)
+            p["angle"] = rp.choice(rng, (math.pi / 2, -math.pi / 2, math.pi))
+            p["a"] = rp.integers(rng, -1, 2, nonzero=True)
+            a1 = self.answer(p)
+            if not (np.allclose(a1, p["a"]) or np.allclose(a1, p["q"]) or not np.any(np.round(a1, 9))):
+                return p
 
     def pose(self, p) -> np.ndarray:
         return screw_pose(p["s"], p["q"], p["angle"], p["slide"])
@@ -191,9 +194,8 @@ displacement, as if the line had gone off to infinity. A pure rotation is a hing
 ### In the scene
 
 The frames $T_0$ and $T_1$ (set $T_1$ with the sliders) and the orange box walking along the screw from
-one to the other (tick *play* or drag *time*). The line is the screw axis, coloured by its pitch as
-everywhere in screwlab: blue for zero, orange for a positive and purple for a negative pitch; a pure
-translation is green and drawn as a direction only. The grey curve is the helix the box's origin traces.
+one to the other (tick *play* or drag *time*). The line is the screw axis, coloured by its pitch class as in
+every scene (the Conventions page lists the colours); a pure translation is drawn as a direction only. The grey curve is the helix the box's origin traces.
 Try $T_1$ with no turn, then with no slide along the axis.
 """
 

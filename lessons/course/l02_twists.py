@@ -86,6 +86,8 @@ class AxisPoint(Exercise):
     def params(self, rng):
         s = rp.axis(rng)
         q = rp.perpendicular_point(rng, s)
+        while not np.any(q):  # an axis through the origin would make the answer 0
+            q = rp.perpendicular_point(rng, s)
         return {"V": sc.twist_from_screw(q, s, rp.choice(rng, [0.0, 0.0, 0.5, -1.0]), rp.nonzero_int(rng, -3, 3))}
 
     def prompt(self, p):
@@ -116,34 +118,46 @@ class Twists(Lesson):
     number = 2
     title = "Twists"
     summary = "A rigid body's velocity as one 6-vector V = (ω, v)."
+    needs = ("chasles",)
     exercises = (HingeTwist(), ScrewTwist(), AxisPoint())
     text = r"""
-At any instant a moving rigid body has one angular velocity $\omega$ (rad/s), the same for all
-its points, and each point $p$ has its own linear velocity. Both fit into one six-vector, the
-**twist**
+At any instant a moving rigid body has one angular velocity, shared by all its points, while each point
+has its own linear velocity. Six numbers say it all.
 
-$$V = (\omega, v) \in \mathbb{R}^6,$$
+### One velocity for the whole body
 
-where $v$ is the velocity of the body point that is passing through the origin of the fixed
-frame right now (the body need not extend that far: imagine it does). Knowing $V$ gives the
-velocity of every point, $v_p = v + \omega \times p$ (lesson 4).
+The **twist** of the body is
 
-If the body turns at rate $\dot\theta$ about an axis through $q$ with unit direction $\hat s$,
-and slides along that axis by $h$ metres per radian (the pitch), then
+$$V = (\omega, v) \in \mathbb{R}^6, \qquad v_p = v + \omega\times p ,$$
+
+where $\omega$ (rad/s) is the angular velocity and $v$ is the velocity of the body point passing through
+the origin of the fixed frame right now (the body need not reach that far: imagine it does). From the two,
+the second formula gives the velocity of the body point at any $p$.
+
+### The twist of a screw
+
+Let the body turn at the rate $\dot\theta$ about an axis through $q$ with unit direction $\hat s$, and slide
+along that axis by $h$ metres per radian (the pitch). Then
 
 $$\omega = \hat s\,\dot\theta, \qquad v = -\omega \times q + h\,\omega .$$
 
-The first term is the velocity of the origin carried round the axis: the origin sits at $-q$
-relative to the axis point, so it moves with $\omega \times (0 - q)$. The second is the slide.
+The first term of $v$ is the origin carried round the axis: the origin sits at $0 - q$ from the axis
+point, so it moves with $\omega\times(0 - q)$. The second term is the slide, the same for every point.
 
-**Example.** A hinge (pitch $0$) about $z$ through $q = (2, 0, 0)$ turning at 3 rad/s has
-$\omega = (0, 0, 3)$ and $v = -(0, 0, 3) \times (2, 0, 0) = (0, -6, 0)$: the body point at the
-origin, 2 m from the hinge, moves at 6 m/s in $-y$. So $V = (0, 0, 3, 0, -6, 0)$.
+### Example: a hinge
 
-In the scene the line is the screw axis (blue for pitch $0$, orange or purple for a right- or
-left-handed screw), the red arrow is $\omega$ and the blue arrow $v$, both drawn at the origin;
-$v$ is split into $-\omega\times q$ (thin purple) and $h\omega$ (thin orange). The grey curve is
-the path the origin point would follow over one turn. The controls start at the example above.
+A hinge (pitch $0$) along $z$ through $q = (2, 0, 0)$, turning at 3 rad/s, has $\omega = (0, 0, 3)$ and
+$v = -(0, 0, 3)\times(2, 0, 0) = (0, -6, 0)$: the body point at the origin, 2 m from the hinge, moves at
+6 m/s towards $-y$. So
+
+$$V = (0, 0, 3,\ 0, -6, 0).$$
+
+### In the scene
+
+The line is the screw axis, coloured by its pitch (blue for a hinge, orange for a right-handed and purple
+for a left-handed screw). The red arrow is $\omega$ and the blue arrow $v$, both drawn at the origin; $v$ is
+split into $-\omega\times q$ (thin purple) and $h\omega$ (thin orange). The grey curve is the path the origin
+point follows over one turn. The controls start at the example.
 """
 
     def build(self):

@@ -19,13 +19,15 @@ def _twist(rng, translation_chance: float = 0.0) -> np.ndarray:
     if rng.random() < translation_chance:
         return np.concatenate([np.zeros(3), rp.integers(rng, -3, 3, nonzero=True)])
     q = rp.perpendicular_point(rng, s)
-    h = rp.choice(rng, [0.0, 0.5, -0.5, 1.0, 2.0, -2.0, 0.25])
+    h = rp.choice(rng, [0.5, -0.5, 1.0, 2.0, -2.0, 0.25, -0.25])  # never 0: the question asks for a slide
     return sc.twist_from_screw(q, s, h, rp.nonzero_int(rng, -3, 3))
 
 
 class PitchOfTwist(Exercise):
     key = "pitch"
     title = "The pitch of a twist"
+    per_radian = (0,)
+    unsigned_infinity = True  # ∞ has no sign
 
     def params(self, rng):
         return {"V": _twist(rng, translation_chance=0.2)}
@@ -55,6 +57,7 @@ class PitchOfTwist(Exercise):
 class AdvancePerTurn(Exercise):
     key = "advance"
     title = "Advance per turn"
+    per_turn = (0,)
 
     def params(self, rng):
         return {"V": _twist(rng)}
@@ -85,7 +88,11 @@ class AlongAxisPart(Exercise):
         s = rp.axis(rng) + rp.choice(rng, [0.0, 1.0]) * rp.axis(rng)
         if not np.any(s):
             s = np.array([0.0, 0.0, 1.0])
-        return {"w": s * rp.nonzero_int(rng, -2, 2), "v": rp.integers(rng, -3, 3, nonzero=True)}
+        w = s * rp.nonzero_int(rng, -2, 2)
+        v = rp.integers(rng, -3, 3, nonzero=True)
+        while w @ v == 0 or w @ v == w @ w or not np.any(np.cross(w, v)):  # answer 0, ω or v: no question
+            v = rp.integers(rng, -3, 3, nonzero=True)
+        return {"w": w, "v": v}
 
     def prompt(self, p):
         return (
@@ -117,34 +124,49 @@ class Pitch(Lesson):
     number = 3
     title = "Pitch: zero, finite, infinite"
     summary = "How far a screw slides per radian; translations as turns about a line at infinity."
+    needs = ("chasles", "twists")
     exercises = (PitchOfTwist(), AdvancePerTurn(), AlongAxisPart())
     text = r"""
-Every twist $V = (\omega, v)$ with $\omega \ne 0$ is a turn about an axis combined with a slide
-along it. Split $v$ into the part along $\omega$ and the rest. The part along $\omega$ is the
-slide, $h\omega$, and it defines the **pitch**
+Every twist $V = (\omega, v)$ with $\omega \ne 0$ is a turn about an axis together with a slide along it
+({lesson:twists}). How much slide per turn is the pitch, and a translation is the case where it is
+infinite.
+
+### Slide and swirl
+
+Split $v$ into its part along $\omega$ and the rest. The part along $\omega$ is the slide, $h\omega$, and it
+defines the **pitch**
 
 $$h = \frac{\omega^{\mathsf T} v}{\omega^{\mathsf T}\omega} \quad \text{(metres per radian)}.$$
 
-The rest, $v - h\omega = -\omega \times q$, is the swirl about the axis through $q$.
+The rest, $v - h\omega = -\omega\times q$, is the swirl about the axis through $q$.
 
-- $h = 0$: a pure rotation (a hinge). Points on the axis stand still.
-- $0 < |h| < \infty$: a screw motion; points on the axis slide at $h|\omega|$, others follow
-  helices that advance $2\pi h$ per turn. Positive $h$ is a right-handed screw.
-- $\omega = 0$, $v \ne 0$: a pure translation. Then $\omega^{\mathsf T}\omega = 0$ and we say
-  $h = \infty$.
+### Three kinds of screw
 
-Why infinite? Turn about an axis at distance $R$ from the origin at rate $|\omega| = u/R$: the
-origin moves at speed $u$. Let $R$ grow while $u$ stays fixed: $\omega \to 0$, the circles the
-points follow flatten into parallel straight lines, and in the limit the motion is a translation
-with velocity $v$. A translation is a rotation about a line at infinity, and its twist is
-$(0, v)$; its "axis" keeps only a direction, that of $v$. Or keep a slide velocity $h\omega$
-fixed and let $\omega$ shrink: then $h = |h\omega|/|\omega|$ grows without bound. Either way a
-translation is the end of the road $h \to \infty$.
+$$h = 0:\ \text{a turn}, \qquad 0 < |h| < \infty:\ \text{a screw}, \qquad \omega = 0,\ v \ne 0:\ h = \infty .$$
 
-**In the scene:** the origin's velocity is held at $u = 1$ m/s along $y$ plus the slide. Move
-*1/R* towards $0$ to push the axis away (its colour tells the pitch class: blue zero, orange or
-purple finite, green infinite — then only its direction is drawn) and watch the paths (grey) of a row of body points
-straighten; set the pitch to see them become helices.
+A turn (a hinge) leaves the points of its axis still. A screw moves them along the axis at $h|\omega|$, and
+every other point along a helix that advances $2\pi h$ per full turn; positive $h$ is a right-handed screw.
+A pure translation has $\omega^{\mathsf T}\omega = 0$, and we say its pitch is infinite. An infinite pitch
+has no sign: $+\infty$ and $-\infty$ are the same pitch.
+
+### Why infinite
+
+Turn about an axis at distance $R$ from the origin at the rate $|\omega| = u/R$: the origin moves at the
+speed $u$. Now let $R$ grow while $u$ stays fixed,
+
+$$|\omega| = \frac{u}{R} \to 0 \quad \text{as } R \to \infty :$$
+
+the circles the points follow flatten into parallel straight lines, and in the limit the motion is a
+translation with velocity $v$. A translation is a turn about a line at infinity; its twist is $(0, v)$ and its
+"axis" keeps only a direction, that of $v$. Or keep the slide $h\omega$ fixed and let $\omega$ shrink: then
+$h = |h\omega|/|\omega|$ grows without bound. Either way, a translation is where $h \to \infty$ ends.
+
+### In the scene
+
+The origin's velocity is held at $u = 1$ m/s along $y$, plus the slide. Move *1/R* towards 0 to push the axis
+away: its colour tells the pitch class (blue zero, orange or purple finite, green infinite, and then only its
+direction is drawn). The grey curves are the paths of a row of body points and the blue arrows their
+velocities: watch the paths straighten as the axis leaves, and set the pitch to see them become helices.
 """
 
     def build(self):

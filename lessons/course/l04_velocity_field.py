@@ -1,4 +1,4 @@
-"""Lesson 4: the helicoidal velocity field v_P = v + ω × p and its symmetry about the screw axis."""
+"""Lesson 4: the helicoidal velocity field v_p = v + ω × p and its symmetry about the screw axis."""
 
 from __future__ import annotations
 
@@ -14,7 +14,7 @@ from screwlab.lessons.latexfmt import num, vec
 from screwlab.lessons.lesson import Lesson
 from screwlab.primitives import ArrowsView, PointsView, ScrewAxisView, VelocityFieldView, palette
 
-V_LABELS = ("v_{P,x}", "v_{P,y}", "v_{P,z}")
+V_LABELS = ("v_{p,x}", "v_{p,y}", "v_{p,z}")
 
 
 class PointVelocity(Exercise):
@@ -23,7 +23,10 @@ class PointVelocity(Exercise):
     labels = V_LABELS
 
     def params(self, rng):
-        return {"V": rp.integers(rng, -3, 3, 6, nonzero=True), "p": rp.integers(rng, -2, 2)}
+        while True:
+            V, p = rp.integers(rng, -3, 3, 6, nonzero=True), rp.integers(rng, -2, 2)
+            if np.any(sc.point_velocity(V, p)):  # a point at rest would make the answer 0
+                return {"V": V, "p": p}
 
     def prompt(self, p):
         return (
@@ -34,12 +37,12 @@ class PointVelocity(Exercise):
         return sc.point_velocity(p["V"], p["p"])
 
     def hint(self, p):
-        return r"$v_P = v + \omega \times p$ with $\omega$ the first three and $v$ the last three components of $V$."
+        return r"$v_p = v + \omega \times p$ with $\omega$ the first three and $v$ the last three components of $V$."
 
     def solution(self, p):
         w, v = p["V"][:3], p["V"][3:]
         wxp = vec(np.cross(w, p["p"]))
-        return f"$\\omega\\times p = {wxp}$, so $v_P = {vec(v)} + {wxp} = {vec(self.answer(p))}$."
+        return f"$\\omega\\times p = {wxp}$, so $v_p = {vec(v)} + {wxp} = {vec(self.answer(p))}$."
 
 
 class SpeedAtDistance(Exercise):
@@ -95,16 +98,20 @@ class OriginFromPoint(Exercise):
     labels = ("v_x", "v_y", "v_z")
 
     def params(self, rng):
-        return {
-            "w": rp.integers(rng, -2, 2, nonzero=True),
-            "p": rp.integers(rng, -2, 2, nonzero=True),
-            "vP": rp.integers(rng, -3, 3),
-        }
+        while True:
+            w, p, vp = (
+                rp.integers(rng, -2, 2, nonzero=True),
+                rp.integers(rng, -2, 2, nonzero=True),
+                rp.integers(rng, -3, 3),
+            )
+            v = vp - np.cross(w, p)
+            if np.any(v) and not any(np.allclose(v, x) for x in (w, p, vp)):  # 0 or a given vector: no question
+                return {"w": w, "p": p, "vP": vp}
 
     def prompt(self, p):
         return (
             f"A body has angular velocity $\\omega = {vec(p['w'])}$ and its point at $p = {vec(p['p'])}$ moves at "
-            f"$v_P = {vec(p['vP'])}$. Find $v$, the velocity of the body point at the origin (the last three "
+            f"$v_p = {vec(p['vP'])}$. Find $v$, the velocity of the body point at the origin (the last three "
             "components of the twist)."
         )
 
@@ -113,11 +120,11 @@ class OriginFromPoint(Exercise):
         return sc.point_velocity(np.concatenate([p["w"], p["vP"]]), -p["p"])
 
     def hint(self, p):
-        return r"From $v_P = v + \omega\times p$: $v = v_P - \omega\times p$."
+        return r"From $v_p = v + \omega\times p$: $v = v_p - \omega\times p$."
 
     def solution(self, p):
         return (
-            f"$\\omega\\times p = {vec(np.cross(p['w'], p['p']))}$, so $v = v_P - \\omega\\times p = "
+            f"$\\omega\\times p = {vec(np.cross(p['w'], p['p']))}$, so $v = v_p - \\omega\\times p = "
             f"{vec(self.answer(p))}$."
         )
 
@@ -126,35 +133,46 @@ class VelocityField(Lesson):
     id = "velocity-field"
     number = 4
     title = "The helicoidal velocity field"
-    summary = "v_P = v + ω × p: the same picture on every cylinder around the screw axis."
+    summary = "v_p = v + ω × p: the same picture on every cylinder around the screw axis."
+    needs = ("twists", "pitch")
     exercises = (PointVelocity(), SpeedAtDistance(), OriginFromPoint())
     text = r"""
-A twist $V = (\omega, v)$ gives the velocity of every point of the body. The point passing
-through $p$ moves at
+A twist $V = (\omega, v)$ gives the velocity of every point of the body. Drawn at many points, these
+velocities make a picture with the symmetry of a screw: a helicoidal field.
 
-$$v_P = v + \omega \times p ,$$
+### The field
 
-because $v$ is the velocity of the point at the origin and $p$ sits at $p - 0$ from it. Write
-$v = -\omega\times q + h\omega$ (lesson 2) and this becomes
+The body point passing through $p$ moves at
 
-$$v_P = h\,\omega + \omega \times (p - q).$$
+$$v_p = v + \omega \times p ,$$
 
-So the velocity of a point has a slide $h\omega$, the same for all points, plus a swirl
-$\omega \times (p - q)$ about the axis, perpendicular to both the axis and the line to it. At
-distance $r$ from the axis the two are at right angles and the speed is
-$|\omega|\sqrt{h^2 + r^2}$.
+because $v$ is the velocity of the body point at the origin and $p$ sits at $p - 0$ from it.
 
-This is a **helicoidal field**: it looks the same after turning about the screw axis or sliding
-along it. Points on a line parallel to the axis all share one velocity, all points on a cylinder
-about the axis have the same speed, each velocity is tangent to a helix of pitch $h$ about the
-axis, and the slowest points are those on the axis itself, moving at $|h\omega|$ (still, for a
-hinge). One more property, true of any rigid motion: two points $a$, $b$ have the same velocity
-component along the line joining them, $(v_A - v_B)\cdot(a - b) = 0$; the distance between
-them does not change.
+### Slide plus swirl
 
-**In the scene:** arrows are $v_P$ at sample points: rings on a cylinder about the axis (equal
-lengths, turning with the ring), a line crossing the axis (lengths growing with the distance), or
-a grid aligned with the axis (coloured by speed). Change the pitch to tilt every arrow into a helix.
+Write $v = -\omega\times q + h\omega$ ({lesson:twists}) and the field becomes
+
+$$v_p = h\,\omega + \omega \times (p - q).$$
+
+Every point has the same slide $h\omega$ along the axis, plus a swirl $\omega\times(p - q)$ about it, across
+both the axis and the line to it. At distance $r$ from the axis the two are at right angles, so the speed
+is $|\omega|\sqrt{h^2 + r^2}$.
+
+### A helicoidal field
+
+The field looks the same after turning about the screw axis or sliding along it. Points on a line parallel
+to the axis share one velocity; all points of a cylinder about the axis have one speed; each velocity is
+tangent to a helix of pitch $h$ about the axis; the slowest points are those of the axis itself, moving at
+$|h\omega|$ (still, for a hinge). One more property holds for any rigid motion: two points $a$, $b$ have the
+same velocity component along the line joining them, so their distance does not change,
+
+$$(v_a - v_b)\cdot(a - b) = 0 .$$
+
+### In the scene
+
+The blue arrows are $v_p$ at sample points: rings on a cylinder about the axis (equal lengths, turning
+with the ring), or a line across the axis (lengths growing with the distance). The grid choice draws the
+app's field view instead, its arrows coloured by speed. Change the pitch to tilt every arrow into a helix.
 """
 
     def build(self):
@@ -162,7 +180,7 @@ a grid aligned with the axis (coloured by speed). Change the pitch to tilt every
         self.el = self.slider("axis elevation (°)", -90.0, 90.0, 5.0, 90.0)
         self.qx = self.slider("axis point x (m)", -2.0, 2.0, 0.1, 0.0)
         self.qy = self.slider("axis point y (m)", -2.0, 2.0, 0.1, 0.0)
-        self.rate = self.slider("rate |ω| (rad/s)", -3.0, 3.0, 0.1, 1.0)
+        self.rate = self.slider("rate θ̇ (rad/s)", -3.0, 3.0, 0.1, 1.0)
         self.h = self.slider("pitch h (m/rad)", -1.0, 1.0, 0.05, 0.2)
         self.samples = self.dropdown("sample points", ("cylinder", "grid", "line across the axis"))
         self.radius = self.slider("cylinder radius (m)", 0.2, 2.5, 0.1, 1.0)

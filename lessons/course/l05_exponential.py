@@ -134,7 +134,7 @@ class FirstOrder(Exercise):
     def hint(self, p):
         return (
             r"$(I + [V]\varepsilon)\,p = p + \varepsilon\,(\omega\times p + v)$: the point moves by $\varepsilon$ "
-            r"times its velocity $v_P = v + \omega\times p$ (lesson 4)."
+            r"times its velocity $v_p = v + \omega\times p$ ({lesson:velocity-field})."
         )
 
     def solution(self, p):
@@ -142,8 +142,8 @@ class FirstOrder(Exercise):
         vP = sc.point_velocity(p["V"], p["p"])
         exact = sc.exp_se3(p["V"] * p["eps"])
         return (
-            f"$v_P = v + \\omega\\times p = {vec(v)} + {vec(np.cross(w, p['p']))} = {vec(vP)}$, so "
-            f"$p' \\approx p + \\varepsilon v_P = {vec(self.answer(p))}$. (The exact exponential gives "
+            f"$v_p = v + \\omega\\times p = {vec(v)} + {vec(np.cross(w, p['p']))} = {vec(vP)}$, so "
+            f"$p' \\approx p + \\varepsilon v_p = {vec(self.answer(p))}$. (The exact exponential gives "
             f"${vec(exact[:3, :3] @ p['p'] + exact[:3, 3])}$: the difference is of order $\\varepsilon^2$.)"
         )
 
