@@ -195,8 +195,9 @@ displacement, as if the line had gone off to infinity. A pure rotation is a hing
 
 The frames $T_0$ and $T_1$ (set $T_1$ with the sliders) and the orange box walking along the screw from
 one to the other (tick *play* or drag *time*). The line is the screw axis, coloured by its pitch class as in
-every scene (the Conventions page lists the colours); a pure translation is drawn as a direction only. The grey curve is the helix the box's origin traces.
-Try $T_1$ with no turn, then with no slide along the axis.
+every scene (the Conventions page lists the colours); a pure translation is drawn as a direction only.
+The grey curve is the helix the box's origin traces. Try $T_1$ with no turn, then with no slide along the
+axis.
 """
 
     T0 = sc.exp_se3(np.array([0.0, 0.0, -0.5, -1.0, -0.5, 0.0]))
