@@ -24,7 +24,7 @@ from screwlab.lessons.latexfmt import TWIST, XYZ, mat, num, vec
 from screwlab.lessons.lesson import Lesson
 from screwlab.primitives import ChainView, FrameView, ScrewAxesView
 
-SCREWS = ("at home: S_i", "now: S_i(θ) (lesson 8)", "hidden")
+SCREWS = ("at home: S_i", "now: S_i(θ), carried by the joints before", "hidden")
 
 
 class PlanarTool(Exercise):
@@ -33,12 +33,15 @@ class PlanarTool(Exercise):
     labels = XYZ
 
     def params(self, rng):
-        return {"L": rp.integers(rng, 1, 2), "theta": np.array([rp.choice(rng, QUARTERS) for _ in range(3)])}
+        while True:
+            p = {"L": rp.integers(rng, 1, 2), "theta": np.array([rp.choice(rng, QUARTERS) for _ in range(3)])}
+            if np.any(np.round(self.answer(p), 9)):  # folded back onto the base: no question
+                return p
 
     def prompt(self, p):
         S, M = planar_3r(p["L"])
         return (
-            f"A planar 3R arm has links $L = {vec(p['L'])}$ m, stretched along $x$ at home, so "
+            f"A planar 3R arm has links of lengths $\\ell = {vec(p['L'])}$ m, stretched along $x$ at home, so "
             f"$S_1 = {vec(S[0])}$, $S_2 = {vec(S[1])}$, $S_3 = {vec(S[2])}$ and $M$ is the translation by "
             f"${vec(M[:3, 3])}$. Find the tool position at $\\theta = {angles_tex(p['theta'])}$."
         )
@@ -50,7 +53,7 @@ class PlanarTool(Exercise):
     def hint(self, p):
         return (
             r"$T = e^{[S_1]\theta_1}e^{[S_2]\theta_2}e^{[S_3]\theta_3}M$. In the plane this is "
-            r"$x = L_1\cos\theta_1 + L_2\cos(\theta_1 + \theta_2) + L_3\cos(\theta_1 + \theta_2 + \theta_3)$ "
+            r"$x = \ell_1\cos\theta_1 + \ell_2\cos(\theta_1 + \theta_2) + \ell_3\cos(\theta_1 + \theta_2 + \theta_3)$ "
             r"and the same with $\sin$ for $y$."
         )
 
@@ -58,7 +61,7 @@ class PlanarTool(Exercise):
         c = np.cumsum(p["theta"])
         return (
             f"The links point at the angles $\\theta_1, \\theta_1 + \\theta_2, \\theta_1 + \\theta_2 + \\theta_3 = "
-            f"{angles_tex(c)}$; adding $L_i(\\cos, \\sin)$ of each gives the tool at ${vec(self.answer(p))}$."
+            f"{angles_tex(c)}$; adding $\\ell_i(\\cos, \\sin)$ of each gives the tool at ${vec(self.answer(p))}$."
         )
 
 
@@ -66,6 +69,7 @@ class ScrewFromDH(Exercise):
     key = "dh-screw"
     title = "From a DH table to a POE screw"
     labels = TWIST
+    unit = True
 
     def params(self, rng):
         return {
@@ -119,7 +123,13 @@ class UR5OneJoint(Exercise):
     labels = XYZ
 
     def params(self, rng):
-        return {"joint": int(rng.integers(1, 7)), "angle": rp.choice(rng, (math.pi / 2, -math.pi / 2, math.pi))}
+        # not joint 6: its axis passes through the tool origin, which would not move
+        return {"joint": int(rng.integers(1, 6)), "angle": rp.choice(rng, (math.pi / 2, -math.pi / 2, math.pi))}
+
+    def trivial(self, p):
+        if np.allclose(self.answer(p), sc.load_robot("ur5").home[:3, 3]):
+            return "the tool origin does not move"
+        return super().trivial(p)
 
     def prompt(self, p):
         r = sc.load_robot("ur5")
@@ -159,54 +169,75 @@ class ProductOfExponentials(Lesson):
     number = 6
     title = "Product of exponentials"
     summary = "T(θ) = e^[S₁]θ₁ ⋯ e^[Sₙ]θₙ M: a home pose and one screw per joint; a planar 3R, the UR5, and DH."
+    needs = ("twists", "exponential")
     exercises = (PlanarTool(), ScrewFromDH(), UR5OneJoint())
     camera = ((2.5, -4.0, 3.2), (1.3, 0.4, 0.3))
     text = r"""
-A serial arm is described by two things measured once, with every joint at zero (the **home**
-configuration): the tool pose $M$ there, and for each joint $i$ its screw $S_i$ in the space frame,
-$S_i = (\hat\omega_i, -\hat\omega_i\times q_i)$ for a revolute joint turning about the axis through
-$q_i$ along $\hat\omega_i$, or $S_i = (0, \hat v_i)$ for a prismatic joint sliding along $\hat v_i$. Then
+A serial arm is a chain of joints. Its forward kinematics, the tool's pose for given joint angles, needs no
+frame on every link: a home pose and one screw per joint are enough.
+
+### Two things measured at home
+
+With every joint at zero (the **home** configuration) measure the tool's pose $M$, and for each joint $i$
+its screw in the space frame:
+
+$$S_i = (\hat\omega_i,\ -\hat\omega_i\times q_i) \ \text{(revolute)}, \qquad
+S_i = (0,\ \hat v_i) \ \text{(prismatic)},$$
+
+for a joint turning about the axis through $q_i$ along $\hat\omega_i$, or sliding along $\hat v_i$.
+
+### The product of exponentials
+
+For the joint angles $\theta = (\theta_1, \dots, \theta_n)$ of the $n$ joints,
 
 $$T(\theta) = e^{[S_1]\theta_1}\, e^{[S_2]\theta_2} \cdots e^{[S_n]\theta_n}\, M .$$
 
-Why this order: move the joints one at a time, the **last first**. Turning joint $n$ moves the tool to
-$e^{[S_n]\theta_n}M$, about the axis where $S_n$ says, since nothing else has moved. Turning joint
-$n-1$ then carries joint $n$ and the tool rigidly about its own axis, still at home: multiply by
-$e^{[S_{n-1}]\theta_{n-1}}$ on the left. And so on down to joint 1. No frame per link is needed.
+Read it from the right, moving the joints one at a time, the **last first**. Turning joint $n$ moves the
+tool to $e^{[S_n]\theta_n}M$, about the axis where $S_n$ says, since nothing else has moved. Turning joint
+$n - 1$ then carries joint $n$ and the tool rigidly about its own axis, which is still where it was at home:
+multiply by $e^{[S_{n-1}]\theta_{n-1}}$ on the left. And so on down to joint 1.
 
-**A planar 3R** with links of 1 m along $x$: $S_1 = (0, 0, 1, 0, 0, 0)$, $S_2 = (0, 0, 1, 0, -1, 0)$,
-$S_3 = (0, 0, 1, 0, -2, 0)$ and $M$ the translation by $(3, 0, 0)$. At $\theta = (\pi/2, -\pi/2, 0)$
-link 1 points along $y$ and the others along $x$ again: $T$ has $R = I$ and $p = (2, 1, 0)$.
+### A planar 3R
 
-**The UR5** (Modern Robotics, Example 4.5): six revolute joints with $\hat\omega$ along
-$z, y, y, y, -z, y$; at home the arm is stretched out along $x$ and the tool sits at
-$(0.817, 0.191, -0.006)$ m. The shoulder lift, elbow and first wrist joint are parallel, 0.425 m
-and 0.392 m apart.
+With links of length $\ell_i = 1$ m along $x$: $S_1 = (0, 0, 1, 0, 0, 0)$, $S_2 = (0, 0, 1, 0, -1, 0)$,
+$S_3 = (0, 0, 1, 0, -2, 0)$, and $M$ is the translation by $(3, 0, 0)$. At $\theta = (\pi/2, -\pi/2, 0)$ link 1
+points along $y$ and the others along $x$ again:
 
-**Beside Denavit–Hartenberg.** DH puts a frame on every link by fixed rules ($z_{i-1}$ along joint
-$i$, $x_i$ along the common normal of two neighbouring axes) and describes each link by four numbers;
-in the standard convention
+$$T(\pi/2, -\pi/2, 0) = \begin{bmatrix} I & (2, 1, 0)^{\mathsf T} \\ 0 & 1 \end{bmatrix}.$$
 
-$$T(\theta) = A_1(\theta_1)\cdots A_n(\theta_n),$$
+### The UR5
 
-$$A_i = \mathrm{Rot}_z(\theta_i)\,\mathrm{Trans}_z(d_i)\,\mathrm{Trans}_x(a_i)\,\mathrm{Rot}_x(\alpha_i).$$
+Modern Robotics' Example 4.5: six revolute joints with $\hat\omega$ along $z, y, y, y, -z, y$. At home the
+arm is stretched out along $x$, with the tool at
 
-For the planar 3R, $a_i = 1$ and $\alpha_i = d_i = 0$, and $A_1A_2A_3$ is the same matrix as the POE
-above. For the UR5, Universal Robots' table, rounded to the millimetre as in Modern Robotics
-($d_1 = 0.089$, $a_2 = -0.425$, $a_3 = -0.392$, $d_4 = 0.109$, $d_5 = 0.095$, $d_6 = 0.082$,
-$\alpha = (\pi/2, 0, 0, \pi/2, -\pi/2, 0)$), gives the POE model when its base frame is turned by
-$\pi$ about $z$. Going from DH to POE is direct: $M$ is
-the DH product at zero, and $S_i$ is the $z$ axis of DH frame $i - 1$ there. The differences: DH uses
-4 numbers per joint but needs the link frames and their rules; POE uses 6 per joint but only the space
-and tool frames, any home you like, and treats prismatic joints the same way. For nearly parallel
-axes the DH common normal can lie far away, so a tiny tilt changes the table a lot, while the
-screws change only a little.
+$$p_M = (0.817,\ 0.191,\ -0.006) \text{ m}.$$
 
-**In the scene:** pick the robot and turn its joints. The tool frame is the POE product (the readout
-shows it beside the DH product, equal to rounding). *Joint screws at home* shows the fixed $S_i$, the
-data of the formula, which stay put as the arm moves; *now* shows where each axis has been carried
-(lesson 8). *DH frames* draws $A_1\cdots A_i$; the frame $M$ marks the home tool pose. The UR5 is
-drawn {scale}× enlarged.
+The shoulder lift, elbow and first wrist joints are parallel, 0.425 m and 0.392 m apart.
+
+### Beside Denavit–Hartenberg
+
+DH puts a frame on every link by fixed rules ($z_{i-1}$ along joint $i$, $x_i$ along the common normal of two
+neighbouring axes) and describes each link by four numbers; in the standard convention
+
+$$T(\theta) = A_1(\theta_1)\cdots A_n(\theta_n), \qquad
+A_i = \mathrm{Rot}_z(\theta_i)\,\mathrm{Trans}_z(d_i)\,\mathrm{Trans}_x(a_i)\,\mathrm{Rot}_x(\alpha_i).$$
+
+For the planar 3R, $a_i = \ell_i$ and $\alpha_i = d_i = 0$, and $A_1A_2A_3$ is the matrix of the POE above.
+For the UR5, Universal Robots' table rounded to the millimetre as in Modern Robotics ($d_1 = 0.089$,
+$a_2 = -0.425$, $a_3 = -0.392$, $d_4 = 0.109$, $d_5 = 0.095$, $d_6 = 0.082$,
+$\alpha = (\pi/2, 0, 0, \pi/2, -\pi/2, 0)$) gives the POE model when its base frame is turned by $\pi$ about
+$z$. From DH to POE is direct: $M$ is the DH product at zero, and $S_i$ is the $z$ axis of DH frame $i - 1$
+there. DH uses 4 numbers per joint but needs the link frames and their rules; POE uses 6 per joint but only
+the space and tool frames, any home you like, and treats prismatic joints the same way. For nearly
+parallel axes the DH common normal can lie far away, so that a tiny tilt changes the table a lot, while
+the screws change only a little.
+
+### In the scene
+
+Pick the robot and turn its joints. The tool frame is the POE product (the readout shows it beside the DH
+product, equal to rounding). *Joint screws at home* shows the fixed $S_i$, the data of the formula, which
+stay put as the arm moves; *now* shows where each axis has been carried by the joints before it. *DH
+frames* draws $A_1\cdots A_i$; the frame $M$ marks the home tool pose. The UR5 is drawn {scale}× enlarged.
 """.replace("{scale}", f"{UR5_SCALE:g}")
 
     def build(self):
@@ -251,7 +282,7 @@ drawn {scale}× enlarged.
         for m in self.models.values():
             d = m["drawn"]
             m["home"].update(d.home)
-            m["chain"].ellipsoid_visible = False  # manipulability comes in lesson 9
+            m["chain"].ellipsoid_visible = False  # manipulability belongs to the singularities lesson
             m["home_screws"].update(sc.screw_axis(d.screws), anchors=d.link_frames[: d.dof, :3, 3])
 
     def update(self):

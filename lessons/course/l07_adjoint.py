@@ -67,6 +67,7 @@ class BodyScrew(Exercise):
     key = "body-screw"
     title = "A space screw as a body screw"
     labels = TWIST
+    unit = True
 
     def params(self, rng):
         s = rp.axis(rng)
@@ -105,10 +106,10 @@ class InvariantPitch(Exercise):
     title = "What the frame does not change"
 
     def params(self, rng):
-        return {
-            "T": random_pose(rng),
-            "V": np.concatenate([rp.integers(rng, -2, 2, nonzero=True), rp.integers(rng, -2, 2)]),
-        }
+        while True:
+            w, v = rp.integers(rng, -2, 2, nonzero=True), rp.integers(rng, -2, 2)
+            if w @ v != 0:  # a pitch of 0 would be a guess away
+                return {"T": random_pose(rng), "V": np.concatenate([w, v])}
 
     def prompt(self, p):
         return (
@@ -139,47 +140,67 @@ class Adjoint(Lesson):
     number = 7
     title = "The adjoint: one screw, two frames"
     summary = "V_a = Ad_T_ab V_b rewrites a twist in another frame; space screws S_i and body screws B_i = Ad_M⁻¹ S_i."
+    needs = ("twists", "velocity-field", "poe")
     exercises = (ChangeFrame(), BodyScrew(), InvariantPitch())
     text = r"""
-A twist is a physical thing, a screw axis with a rate; its six numbers $V = (\omega, v)$ depend on the
-frame we write them in, because $v$ is the velocity of the body point at that frame's origin. If
-the frame $\{b\}$ sits at $T_{ab} = (R, p)$ in $\{a\}$, the same twist has coordinates
+A twist is a physical thing, a screw axis with a rate; its six numbers depend on the frame they are written
+in, because $v$ is the velocity of the body point at that frame's origin. The adjoint converts them.
+
+### One screw, two sets of numbers
+
+If frame $\{b\}$ sits at $T_{ab} = (R, p)$ in frame $\{a\}$, the same twist has the coordinates
 
 $$V_a = \mathrm{Ad}_{T_{ab}} V_b, \qquad
-\mathrm{Ad}_{T} = \begin{bmatrix} R & 0 \\ \lbrack p\rbrack R & R \end{bmatrix},$$
-
-$$\omega_a = R\,\omega_b, \qquad v_a = p\times R\,\omega_b + R\,v_b .$$
+\mathrm{Ad}_{T} = \begin{bmatrix} R & 0 \\ \lbrack p\rbrack R & R \end{bmatrix}, \qquad
+\omega_a = R\,\omega_b,\quad v_a = p\times R\,\omega_b + R\,v_b .$$
 
 $R$ turns the vectors into $\{a\}$'s axes, and $p\times\omega_a$ moves the reference point from $\{b\}$'s
-origin to $\{a\}$'s (lesson 4: $v_P = v + \omega\times p$). The inverse is $\mathrm{Ad}_{T_{ab}}^{-1} =
-\mathrm{Ad}_{T_{ba}}$, and in matrix form $[V_a] = T_{ab}[V_b]T_{ab}^{-1}$.
+origin to $\{a\}$'s ({lesson:velocity-field}: $v_p = v + \omega\times p$). The inverse is
+$\mathrm{Ad}_{T_{ab}}^{-1} = \mathrm{Ad}_{T_{ba}}$, and in matrix form $[V_a] = T_{ab}[V_b]T_{ab}^{-1}$.
 
-Example: $\{b\}$ at $p = (2, 0, 0)$, turned by $90°$ about $z$; a hinge along $\{b\}$'s $z$ axis through
-its origin at 1 rad/s is $V_b = (0, 0, 1, 0, 0, 0)$. In $\{s\}$: $\omega_s = (0, 0, 1)$ and
-$v_s = (2, 0, 0)\times(0, 0, 1) = (0, -2, 0)$, the hinge through $(2, 0, 0)$ of lesson 2.
+### Example
 
-What does not change: the axis itself (the same line in space), the pitch
-$h = \omega\cdot v/\omega\cdot\omega$ (since $R\omega\cdot(p\times R\omega + Rv) = \omega\cdot v$) and the
-magnitude $|\omega|$.
+Let $\{b\}$ be at $p = (2, 0, 0)$, turned by $90°$ about $z$, and take a hinge along $\{b\}$'s $z$ axis
+through its origin at 1 rad/s, $V_b = (0, 0, 1, 0, 0, 0)$. In $\{s\}$, $\omega_s = (0, 0, 1)$ and
+$v_s = (2, 0, 0)\times(0, 0, 1) = (0, -2, 0)$:
 
-**Space and body screws.** The POE of lesson 6 writes the joint screws in the space frame. They can
-equally be written in the tool frame at home, $B_i = \mathrm{Ad}_{M^{-1}} S_i$, and then
+$$V_s = (0, 0, 1,\ 0, -2, 0),$$
+
+the hinge through $(2, 0, 0)$ of {lesson:twists}.
+
+### What does not change
+
+The axis itself (the same line in space), the magnitude $|\omega|$ and the pitch:
+
+$$h_a = \frac{R\omega_b\cdot(p\times R\omega_b + Rv_b)}{|\omega_b|^2} = \frac{\omega_b\cdot v_b}{|\omega_b|^2} = h_b .$$
+
+### Space and body screws
+
+The POE of {lesson:poe} writes the joint screws in the space frame. They can as well be written in the
+tool frame at home, $B_i = \mathrm{Ad}_{M^{-1}} S_i$, and then
 
 $$T(\theta) = M\,e^{[B_1]\theta_1}\cdots e^{[B_n]\theta_n},$$
 
-because $M e^{[B]\theta} M^{-1} = e^{[\mathrm{Ad}_M B]\theta} = e^{[S]\theta}$: move every $M$ to the front.
-For the planar 3R ($M$ the translation by $(3, 0, 0)$) the tool sees its joints 3, 2 and 1 m behind it:
+because $M e^{[B]\theta} M^{-1} = e^{[\mathrm{Ad}_M B]\theta} = e^{[S]\theta}$: move every $M$ to the front. For
+the planar 3R ($M$ the translation by $(3, 0, 0)$) the tool sees its joints 3, 2 and 1 m behind it:
 $B_1 = (0, 0, 1, 0, 3, 0)$, $B_2 = (0, 0, 1, 0, 2, 0)$, $B_3 = (0, 0, 1, 0, 1, 0)$.
 
-The adjoint also *moves* screws: if a body carrying a screw $S$ is displaced by $T$, the carried screw
-is $\mathrm{Ad}_T S$ (lesson 8 uses this for the joint axes of an arm). Wrenches change frame by the
-transpose of the inverse, $F_a = \mathrm{Ad}_{T_{ba}}^{\mathsf T} F_b$ (lesson 10).
+### Carrying a screw along
 
-**In the scene:** the thin line (coloured by pitch, as everywhere) is a screw drawn from its
-$\{s\}$ coordinates $V_s$; move the frame $\{b\}$ with the sliders. The readout gives
-$V_b = \mathrm{Ad}_{T_{bs}}V_s$: its numbers change, but drawn inside $\{b\}$ (the thick line, a
-child of $\{b\}$ in the scene) it lands on the same line, with the same pitch. Tick *misread* to
-draw $V_b$'s numbers as if they were $\{s\}$ coordinates: a different screw, unless $\{b\} = \{s\}$.
+The adjoint also *moves* screws. If a body carrying the screw $S$ (say, the axis of a joint mounted on it)
+is displaced by $T$, the screw it carries becomes
+
+$$S' = \mathrm{Ad}_T\,S ,$$
+
+the same numbers as "$S$ written in a frame at $T$", read in the fixed frame.
+
+### In the scene
+
+The thin line (coloured by pitch, as everywhere) is a screw drawn from its $\{s\}$ coordinates $V_s$; move
+the frame $\{b\}$ with the sliders. The readout gives $V_b = \mathrm{Ad}_{T_{bs}}V_s$: its numbers change, but
+drawn inside $\{b\}$ (the thick line, a child of $\{b\}$ in the scene) it lands on the same line, with the same
+pitch. Tick *misread* to draw $V_b$'s numbers as if they were $\{s\}$ coordinates: a different screw, unless
+$\{b\} = \{s\}$.
 """
 
     def build(self):

@@ -17,16 +17,22 @@ MODES = ("space: columns of J_s", "body: columns of J_b (in the tool frame)")
 
 
 def _arm_params(rng, rates: bool) -> dict:
-    p = {"L": rp.integers(rng, 1, 2), "theta": np.array([rp.choice(rng, QUARTERS) for _ in range(3)])}
-    if rates:
+    while True:
+        p = {"L": rp.integers(rng, 1, 2), "theta": np.array([rp.choice(rng, QUARTERS) for _ in range(3)])}
+        if not rates:
+            return p
         p["rates"] = rp.integers(rng, -2, 2, nonzero=True)
-    return p
+        S, M = planar_3r(p["L"])
+        V = geometry.twist_from_rates(sc.jacobian_space(S, p["theta"]), p["rates"])
+        dp = sc.point_velocity(V, sc.fk_space(M, S, p["theta"])[:3, 3])
+        if np.any(np.round(V, 9)) and np.any(np.round(dp, 9)) and not np.allclose(dp, p["rates"]):
+            return p  # neither the twist nor the tool's velocity is zero (or the rates by chance)
 
 
 def _arm_text(p) -> str:
     S, _ = planar_3r(p["L"])
     return (
-        f"A planar 3R arm with links $L = {vec(p['L'])}$ m (joints about $z$, stretched along $x$ at home: "
+        f"A planar 3R arm with links $\\ell = {vec(p['L'])}$ m (joints about $z$, stretched along $x$ at home: "
         f"$S_1 = {vec(S[0])}$, $S_2 = {vec(S[1])}$, $S_3 = {vec(S[2])}$) stands at "
         f"$\\theta = {angles_tex(p['theta'])}$."
     )
@@ -36,6 +42,7 @@ class JacobianColumn(Exercise):
     key = "column"
     title = "A column of the space Jacobian"
     labels = TWIST
+    unit = True
 
     def params(self, rng):
         p = _arm_params(rng, rates=False)
@@ -111,7 +118,7 @@ class ToolVelocity(Exercise):
 
     def hint(self, p):
         return (
-            r"Find $V_s = J_s\dot\theta$ (previous exercise) and the tool position $p$ (lesson 6); the tool "
+            r"Find $V_s = J_s\dot\theta$ (previous exercise) and the tool position $p$ ({lesson:poe}); the tool "
             r"origin is a body point, so $\dot p = v_s + \omega_s\times p$."
         )
 
@@ -130,42 +137,65 @@ class Jacobian(Lesson):
     number = 9
     title = "Jacobians"
     summary = "The columns of J(θ) are the joint screws where they are now; the tool's twist is V = J(θ) θ̇."
+    needs = ("poe", "adjoint", "velocity-field")
     exercises = (JacobianColumn(), TwistFromRates(), ToolVelocity())
     duration = 3.0
     camera = ((2.5, -4.0, 3.2), (1.3, 0.4, 0.3))
     text = r"""
-When the joints of an arm turn at rates $\dot\theta$, the tool moves with a twist. In the space frame
-($[V_s] = \dot T T^{-1}$) it is
+When the joints of an arm turn at the rates $\dot\theta$, the tool moves with a twist. The Jacobian maps the
+one to the other, and its columns are the joint screws themselves, wherever the joints before have carried
+them.
 
-$$V_s = J_s(\theta)\,\dot\theta = \sum_i J_{s,i}(\theta)\,\dot\theta_i,$$
+### The twist of the tool
 
-$$J_{s,1} = S_1, \quad J_{s,i} = \mathrm{Ad}_{e^{[S_1]\theta_1}\cdots e^{[S_{i-1}]\theta_{i-1}}}\,S_i .$$
+In the space frame ($[V_s] = \dot T T^{-1}$) the tool's twist is
 
-**The columns are the current joint screws.** Joint $i$ turns the rest of the arm about its own axis;
-that axis has been carried away from home by joints $1, \dots, i-1$, that is by the displacement
-$e^{[S_1]\theta_1}\cdots e^{[S_{i-1}]\theta_{i-1}}$, and a screw carried by a displacement $T$ becomes
-$\mathrm{Ad}_T S$ (lesson 7). Joints after $i$ do not move it. The twists of the joints simply add: at
-one instant every joint contributes its unit screw times its rate.
+$$V_s = J_s(\theta)\,\dot\theta = \sum_i J_{s,i}(\theta)\,\dot\theta_i .$$
 
-In the tool frame ($[V_b] = T^{-1}\dot T$), $V_b = J_b(\theta)\,\dot\theta$ with $J_b = \mathrm{Ad}_{T^{-1}}J_s$:
-the same joint screws, written in tool coordinates. The last column is $B_n$, and
-$J_{b,i} = \mathrm{Ad}_{e^{-[B_n]\theta_n}\cdots e^{-[B_{i+1}]\theta_{i+1}}}\,B_i$.
+The twists of the joints simply add: at one instant every joint contributes its unit screw times its rate.
 
-The twist is a velocity field (lesson 4): the tool origin $p$ moves at $\dot p = v_s + \omega_s\times p$,
-and $v_b$ is the same velocity in tool axes, $\dot p = R\,v_b$.
+### The columns are the current joint screws
 
-Example: the planar 3R with 1 m links at $\theta = (0, \pi/2, 0)$ has its joints at $(0, 0, 0)$,
-$(1, 0, 0)$, $(1, 1, 0)$ and the tool at $(1, 2, 0)$. The columns are $(0, 0, 1, 0, 0, 0)$,
-$(0, 0, 1, 0, -1, 0)$ and $(0, 0, 1, 1, -1, 0)$. With $\dot\theta = (0, 0, 1)$, $V_s = (0, 0, 1, 1, -1, 0)$
-and $\dot p = (1, -1, 0) + (0, 0, 1)\times(1, 2, 0) = (-1, 0, 0)$: the tool, 1 m above joint 3,
-swings to $-x$ at 1 m/s.
+$$J_{s,1} = S_1, \qquad J_{s,i} = \mathrm{Ad}_{e^{[S_1]\theta_1}\cdots e^{[S_{i-1}]\theta_{i-1}}}\,S_i .$$
 
-**In the scene:** set the joint angles and rates. The lines on the joints are the columns of the
-Jacobian (in body mode, the columns of $J_b$ drawn in the tool frame: the same lines). The thick
-line is the screw of the tool's twist $V = J\dot\theta$, the arrows at the tool its $\omega$ and the
-velocity $\dot p$ of the tool origin. Press *play* to run the joints at these rates for
-{duration} s: the tool follows the grey curve, which starts along $\dot p$. Try one rate at a time:
-the twist's screw is then that joint's column. The UR5 is drawn {scale}× enlarged.
+Joint $i$ turns the rest of the arm about its own axis. That axis has been carried away from home by joints
+$1, \dots, i-1$, that is by the displacement $e^{[S_1]\theta_1}\cdots e^{[S_{i-1}]\theta_{i-1}}$, and a screw
+carried by a displacement $T$ becomes $\mathrm{Ad}_T S$ ({lesson:adjoint}). Joints after $i$ do not move it.
+
+### In the tool frame
+
+In the tool frame ($[V_b] = T^{-1}\dot T$) the same joint screws are written in tool coordinates:
+
+$$V_b = J_b(\theta)\,\dot\theta, \qquad J_b = \mathrm{Ad}_{T^{-1}}J_s, \qquad
+J_{b,i} = \mathrm{Ad}_{e^{-[B_n]\theta_n}\cdots e^{-[B_{i+1}]\theta_{i+1}}}\,B_i ,$$
+
+so the last column is $B_n$.
+
+### The tool's velocity
+
+A twist is a velocity field ({lesson:velocity-field}): the tool origin $p$ moves at
+
+$$\dot p = v_s + \omega_s\times p = R\,v_b .$$
+
+### Example
+
+The planar 3R with 1 m links at $\theta = (0, \pi/2, 0)$ has its joints at $(0, 0, 0)$, $(1, 0, 0)$,
+$(1, 1, 0)$ and the tool at $(1, 2, 0)$. The columns are
+
+$$J_s = \begin{bmatrix} 0 & 0 & 0 \\ 0 & 0 & 0 \\ 1 & 1 & 1 \\ 0 & 0 & 1 \\ 0 & -1 & -1 \\ 0 & 0 & 0 \end{bmatrix}.$$
+
+With $\dot\theta = (0, 0, 1)$, $V_s = (0, 0, 1, 1, -1, 0)$ and
+$\dot p = (1, -1, 0) + (0, 0, 1)\times(1, 2, 0) = (-1, 0, 0)$: the tool, 1 m above joint 3, swings
+towards $-x$ at 1 m/s.
+
+### In the scene
+
+Set the joint angles and rates. The lines on the joints are the columns of the Jacobian (in body mode the
+columns of $J_b$ drawn in the tool frame: the same lines). The thick line is the screw of the tool's twist
+$V = J\dot\theta$, the arrows at the tool its $\omega$ and the velocity $\dot p$ of the tool origin. Tick
+*play* to run the joints at these rates for {duration} s: the tool follows the grey curve, which starts
+along $\dot p$. Try one rate at a time: the twist's screw is then that joint's column. The UR5 is drawn
+{scale}× enlarged.
 """.replace("{scale}", f"{UR5_SCALE:g}").replace("{duration}", "3")
 
     def build(self):
@@ -200,7 +230,7 @@ the twist's screw is then that joint's column. The UR5 is drawn {scale}× enlarg
                 "twist": TwistView(self.scene, self.name(slug, "tool_twist"), scale=0.5, radius=0.006 * extent),
                 "path": PolylineView(self.scene, self.name(slug, "path"), palette.GREY, thickness=3.0),
             }
-            self.models[key]["chain"].ellipsoid_visible = False  # manipulability comes in lesson 9
+            self.models[key]["chain"].ellipsoid_visible = False  # manipulability belongs to the singularities lesson
 
     def update(self):
         """Both arms are kept up to date (the hidden one too), so switching robots shows the current θ, θ̇.
