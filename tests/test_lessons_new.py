@@ -112,3 +112,91 @@ def test_the_mutual_moment_stays_the_same_along_the_motion_of_x(server):
             assert l8.mutual_moment(X, Yt) == pytest.approx(l8.mutual_moment(X, Y), abs=1e-12)
     finally:
         lesson.close()
+
+
+# -- lesson 11: inverse kinematics -----------------------------------------------------------------------------
+
+from screwlab.lessons.course import l11_inverse_kinematics as l11  # noqa: E402
+
+
+def _planar_pose(L, theta):
+    """The planar 3R's tool pose by plane trigonometry (not screwcore)."""
+    phi = np.cumsum(theta)
+    T = np.eye(4)
+    T[:2, :2] = [[math.cos(phi[-1]), -math.sin(phi[-1])], [math.sin(phi[-1]), math.cos(phi[-1])]]
+    T[0, 3] = float(np.sum(L * np.cos(phi)))
+    T[1, 3] = float(np.sum(L * np.sin(phi)))
+    return T
+
+
+def _vee(X):
+    return np.array([X[2, 1], X[0, 2], X[1, 0], *X[:3, 3]])
+
+
+def _space_jacobian_fd(L, theta, eps=1e-6):
+    """Columns V_s,i with [V_s,i] = (∂T/∂θ_i) T⁻¹, by central differences."""
+    T = _planar_pose(L, theta)
+    cols = []
+    for i in range(3):
+        d = np.zeros(3)
+        d[i] = eps
+        dT = (_planar_pose(L, theta + d) - _planar_pose(L, theta - d)) / (2 * eps)
+        cols.append(_vee(dT @ np.linalg.inv(T)))
+    return np.array(cols).T
+
+
+def test_the_error_twist_exponentiates_to_the_remaining_displacement():
+    ex = l11.ErrorTwist()
+    for p in _draws(ex):
+        T = _planar_pose(p["L"], p["theta"])
+        T_d = T.copy()
+        T_d[:3, 3] += p["d"]
+        np.testing.assert_allclose(expm(_hat(ex.answer(p))), np.linalg.inv(T) @ T_d, atol=1e-9)
+
+
+def test_the_newton_step_solves_the_linearised_kinematics():
+    ex = l11.NewtonStep()
+    for p in _draws(ex):
+        J = _space_jacobian_fd(p["L"], p["theta"])
+        np.testing.assert_allclose(J @ ex.answer(p), p["V"], atol=1e-6)
+
+
+def test_the_null_space_rates_keep_the_tool_origin_still_and_turn_the_tool():
+    ex = l11.NullSpaceRates()
+    eps = 1e-6
+    for p in _draws(ex):
+        rates = ex.answer(p)
+        a, b = _planar_pose(p["L"], p["theta"] + eps * rates), _planar_pose(p["L"], p["theta"] - eps * rates)
+        np.testing.assert_allclose((a[:3, 3] - b[:3, 3]) / (2 * eps), 0.0, atol=1e-6)
+        assert abs(rates.sum()) > 1e-6  # the tool still turns
+        assert rates[0] == 1.0
+
+
+def test_newton_converges_quadratically_on_a_reachable_target():
+    for key, (name, _, start, targets) in l11.ROBOTS.items():
+        robot = l11.sc.load_robot(name)
+        T_d = robot.fk(np.array(targets["reachable"][0]))
+        for solver in l11.SOLVERS[:2]:
+            thetas, errors = l11.iterates(robot, solver, T_d, np.array(start), damping=0.0)
+            assert errors[-1] < 1e-9, (key, solver, errors)
+            tail = [(a, b) for a, b in zip(errors, errors[1:]) if 1e-7 < a < 1e-2]
+            assert tail and all(b <= 50 * a * a for a, b in tail), (key, solver, errors)
+            # the last iterate really puts the tool on the target (forward kinematics, not the solver's error)
+            np.testing.assert_allclose(robot.fk(thetas[-1]), T_d, atol=1e-8)
+
+
+def test_the_arm_follows_a_dragged_target_from_where_it_stands(server):
+    lesson = l11.InverseKinematics(server.scene, server.gui, root="/test/l11-drag")
+    try:
+        lesson.set_time(0.5)
+        here = lesson.current()
+        m = lesson.models["planar 3R"]
+        handle = m["drag"]
+        handle.position = (1.0, 1.5, 0.0)
+        lesson.dragged("planar 3R", handle)
+        assert lesson.t == 0.0
+        np.testing.assert_allclose(lesson.current(), here)  # iteration 0 is where the arm stood
+        lesson.set_time(1.0)
+        np.testing.assert_allclose(m["robot"].fk(lesson.current())[:3, 3], [1.0, 1.5, 0.0], atol=1e-8)
+    finally:
+        lesson.close()

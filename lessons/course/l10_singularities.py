@@ -44,7 +44,7 @@ def _stretched(rng) -> dict:
 
 def _arm_text(p) -> str:
     return (
-        f"A planar 3R arm with links $L = {vec(p['L'])}$ m (joints about $z$, stretched along $x$ at home, the "
+        f"A planar 3R arm with links $\\ell = {vec(p['L'])}$ m (joints about $z$, stretched along $x$ at home, the "
         f"tool frame at the end) stands at $\\theta = {angles_tex(p['theta'])}$."
     )
 
@@ -90,7 +90,10 @@ class EllipseArea(Exercise):
     title = "The manipulability of a planar arm"
 
     def params(self, rng):
-        return {"L": rp.integers(rng, 1, 2), "theta": np.array([rp.choice(rng, QUARTERS) for _ in range(3)])}
+        while True:
+            p = {"L": rp.integers(rng, 1, 2), "theta": np.array([rp.choice(rng, QUARTERS) for _ in range(3)])}
+            if self.answer(p) > 1e-9:  # a collapsed ellipse (a singular pose) would make the answer 0
+                return p
 
     def prompt(self, p):
         return (
@@ -167,13 +170,15 @@ class WristTranslation(Exercise):
     def solution(self, p):
         i, j = (int(k) for k in p["pair"])
         q = sc.screw_axis(self._J(p).T).point
+        d = q[j] - q[i]
         return (
-            f"$V_s = {num(p['rate'])}\\,(0, \\hat y\\times(q_{{{j + 1}}} - q_{{{i + 1}}})) = "
-            f"{vec(self.answer(p), 3)}$: "
-            "a pure translation. Four parallel axes give only three independent twists (one rotation, two "
-            f"translations), so at $\\theta_5 = 0$ the arm has lost (at least) one. "
-            f"(Here $q_{{{j + 1}}} - q_{{{i + 1}}} = "
-            f"{vec(q[j] - q[i], 3)}$.)"
+            f"$q_{{{j + 1}}} - q_{{{i + 1}}} = {vec(d, 3)}$, so $V_s = {num(p['rate'])}\\,(0,\\ \\hat y\\times"
+            f"(q_{{{j + 1}}} - q_{{{i + 1}}})) = {vec(self.answer(p), 3)}$: a pure translation across the axes. "
+            "Two parallel hinges turning at opposite rates make such a translation in every pose, so this is not "
+            "what the singularity takes away. What $\\theta_5 = 0$ changes is that axis 6 becomes parallel to axes "
+            "2, 3 and 4 as well: four parallel axes span only three independent twists (a turn about their "
+            "direction and two translations across it), so the six joint screws span at most five dimensions "
+            "and the arm has lost a direction of motion."
         )
 
 
@@ -182,59 +187,84 @@ class Singularities(Lesson):
     number = 10
     title = "Singularities and manipulability"
     summary = "Where the joint screws become dependent the arm loses a direction of motion; ellipsoids show how near."
+    needs = ("lines-brackets", "jacobian")
     exercises = (SelfMotion(), EllipseArea(), WristTranslation())
     camera = ((3.0, -4.5, 3.2), (1.2, 0.3, 0.6))
     text = r"""
-The tool's twist is $V = J(\theta)\dot\theta = \sum_i J_i(\theta)\,\dot\theta_i$: a combination of the
-current joint screws (lesson 8). A six-joint arm can move its tool along every twist as long as the six
-screws are independent. At a **singular configuration** they are not: $J$ loses rank, some twist cannot
-be made however fast the joints turn, and some combination of joint rates moves nothing at all.
-`singularity_report(robot, theta)` finds the dependent joints and says why.
+The tool's twist is a combination of the current joint screws, $V = J(\theta)\dot\theta$ ({lesson:jacobian}).
+Where those screws become dependent, the arm loses a direction of motion; near there, it can only just
+move that way.
 
-How screws become dependent — for lines (revolute joints), by geometry:
+### When the joint screws become dependent
 
-- two axes on one line (collinear) give one twist, not two;
-- parallel axes: four give only three independent twists (one rotation and two translations), three
-  lying in one plane only two;
-- four axes through one point, or four lying in one plane, span only three (the rotations about that
-  point, or the lines of that plane); three through one point *and* in one plane only two;
-- more subtle combinations of all six, found by the rank of $J$.
+A six-joint arm can give its tool every twist as long as its six joint screws are independent. At a
+**singular configuration** they are not:
 
-**The UR5 (Modern Robotics' model, $\theta_1 = 0$).** Joints 2, 3 and 4 are always parallel (along $y$).
+$$\operatorname{rank} J(\theta) < 6 .$$
+
+Then some twist cannot be made however fast the joints turn, and some combination of joint rates moves
+nothing at all. `singularity_report(robot, theta)` finds the dependent joints and says why.
+
+### Lines that depend on each other
+
+For revolute joints the screws are lines ({lesson:lines-brackets}), and their dependence is geometry: two
+axes on one line give one twist, not two; four parallel axes give only three independent twists (a turn
+about their common direction and two translations across it), three parallel axes in one plane only two;
+four axes through one point, or four in one plane, span only three; three through one point and in one
+plane, two. And six lines that all meet (or are parallel to) one common line are dependent, because each
+has zero mutual moment with it:
+
+$$L_i\circ L = 0 \ \text{ for } i = 1, \dots, 6 \quad\Longrightarrow\quad \operatorname{rank}\,[L_1 \cdots L_6] \le 5
+.$$
+
+### The UR5's three singularities
+
+In Modern Robotics' model with $\theta_1 = 0$, joints 2, 3 and 4 are always parallel (along $y$).
 
 - *Wrist:* $\theta_5 = 0$ (or $\pi$) turns axis 6 parallel to them: four parallel axes, rank 5.
-- *Elbow:* $\theta_3 = 0$ (or $\pi$) puts axes 2, 3, 4 in one plane: the arm is stretched (or folded)
+- *Elbow:* $\theta_3 = 0$ (or $\pi$) puts axes 2, 3 and 4 in one plane: the arm is stretched (or folded)
   and can hardly move the wrist along itself.
-- *Shoulder:* the wrist point, where axes 5 and 6 meet, lies in the plane through axis 1 parallel to
-  axes 2–4. Then a force along $y$ through the wrist point meets or is parallel to every axis: the six
-  screws are all reciprocal to it (lesson 11) and so are dependent. With $\theta_3 = -90°$, $\theta_4 = 0$
-  this happens at $\theta_2 = -\arctan\frac{0.425 + 0.095}{0.392} = -53.0°$.
+- *Shoulder:* the wrist point, where axes 5 and 6 meet, lies in the plane through axis 1 parallel to axes
+  2–4. Then the line along $y$ through the wrist point meets or is parallel to all six axes. With
+  $\theta_3 = -90°$ and $\theta_4 = 0$ this happens at
 
-**Manipulability.** Near a singularity $J$ still has full rank, but barely. The singular values
-$\sigma_1 \ge \dots \ge \sigma_6$ of $J$ tell how near: $\sigma_6 \to 0$ at the singularity, the
-condition number $\sigma_1/\sigma_6$ grows without bound. The joint rates with $|\dot\theta|\le 1$ move
-the tool origin with velocities $\dot p = J_v\dot\theta$ that fill an **ellipsoid**, with semi-axes the
-singular values of $J_v$ along its left singular vectors; the angular velocities fill another one
-(from $J_\omega$). Yoshikawa's measure $w = \sigma_1\sigma_2\cdots$ is proportional to its volume. A
-flat direction is a direction the tool can hardly move in, and (lesson 12) one in which it can push
-hard with little torque. ($J_s$ mixes rad/s and m/s, so its $\sigma$s depend on the unit of length;
-their vanishing does not.) The two 3-D ellipsoids are only shadows of the 6-D picture: the lost
-direction is a twist, which may mix rotation and translation, so at a singularity neither ellipsoid
-need be flat. The rank of $J$ decides.
+$$\theta_2 = -\arctan\frac{0.425 + 0.095}{0.392} = -53.0° .$$
 
-**Example.** A planar arm with 1 m links at $\theta = (0, \pi/2, 0)$: joints at $(0, 0)$, $(1, 0)$,
-$(1, 1)$, tool at $(1, 2)$. With $r_i = p - q_i = (1, 2), (0, 2), (0, 1)$ the tool velocity's ellipse has
-$\sigma_1\sigma_2 = \sqrt{2^2 + 1^2 + 0^2} = \sqrt 5$. Stretched ($\theta_2 = \theta_3 = 0$) all $r_i$ are
-parallel and the ellipse collapses to a segment across the arm.
+### How near: manipulability
 
-**In the scene:** pick a pose, then nudge the joints with the $\Delta\theta$ sliders. The joint screws
-that are dependent light up red; the readout gives the report, the smallest singular value of $J_s$
-and the ellipsoid's semi-axes. Start from *UR5: wrist singularity* with the angular ellipsoid: in this
-pose axis 5 is vertical like axis 1, so the angular velocities lose a direction too and the ellipsoid
-is flat. Move $\Delta\theta_4$: the ellipsoid opens, yet the arm stays singular ($\theta_5$ is still 0).
-Move $\Delta\theta_5$ instead: the red lines go out and $\sigma_6$ grows. From the elbow pose, watch the
-linear ellipsoid thin as $\Delta\theta_3 \to 0$; at the shoulder pose no ellipsoid is flat at all.
-The UR5 is drawn {scale}× enlarged.
+Near a singularity $J$ still has full rank, but barely. Its singular values $\sigma_1 \ge \dots \ge \sigma_6$
+tell how near: $\sigma_6 \to 0$ at the singularity and the condition number $\sigma_1/\sigma_6$ grows without
+bound. The joint rates with $|\dot\theta| \le 1$ move the tool origin with velocities that fill an
+**ellipsoid**,
+
+$$\dot p = J_v\,\dot\theta, \quad |\dot\theta| \le 1, \qquad w = \sigma_1\sigma_2\cdots ,$$
+
+with semi-axes the singular values of $J_v$ along its left singular vectors; the angular velocities fill
+another one (from $J_\omega$). Yoshikawa's measure $w$ is proportional to its volume, and a flat direction is
+one the tool can hardly move in. ($J_s$ mixes rad/s and m/s, so its $\sigma$s depend on the unit of length;
+their vanishing does not.) The two 3-D ellipsoids are only shadows of the 6-D picture: the lost direction
+is a twist, which may mix rotation and translation, so at a singularity neither ellipsoid need be flat.
+The rank of $J$ decides.
+
+### Example: a planar arm
+
+With 1 m links at $\theta = (0, \pi/2, 0)$: joints at $(0, 0)$, $(1, 0)$, $(1, 1)$, the tool at $(1, 2)$.
+With $r_i = p - q_i = (1, 2), (0, 2), (0, 1)$ the tool velocity's ellipse has
+
+$$\sigma_1\sigma_2 = \sqrt{2^2 + 1^2 + 0^2} = \sqrt 5 .$$
+
+Stretched ($\theta_2 = \theta_3 = 0$), all $r_i$ are parallel and the ellipse collapses to a segment across
+the arm.
+
+### In the scene
+
+Pick a pose, then nudge the joints with the $\Delta\theta$ sliders. The dependent joint screws light up in
+red; the readout gives the report, the smallest singular value of $J_s$ and the ellipsoid's semi-axes. Start
+from *UR5: wrist singularity* with the angular ellipsoid: in this pose axis 5 is vertical like axis 1, so the
+angular velocities lose a direction too and the ellipsoid is flat. Move $\Delta\theta_4$: the ellipsoid opens,
+yet the arm stays singular ($\theta_5$ is still 0). Move $\Delta\theta_5$ instead: the highlight goes out and
+$\sigma_6$ grows. From the elbow pose, watch the linear ellipsoid thin as $\Delta\theta_3 \to 0$; at the
+shoulder pose no ellipsoid is flat at all. The UR5 is drawn {scale}× enlarged.
 """.replace("{scale}", f"{UR5_SCALE:g}")
 
     def build(self):
