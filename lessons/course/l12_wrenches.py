@@ -19,10 +19,13 @@ VIEWS = ("as applied: f at q, plus the couple c", "reduced: f on the central axi
 
 
 def _axis_wrench(rng) -> dict:
-    """A wrench (m, f) with f along a coordinate axis (|f| ∈ 1…4) and integer m: hand-computable pitch and axis."""
-    f = rp.axis(rng) * rp.choice(rng, (1, 2, 3, 4))
-    m = rp.integers(rng, -4, 4, nonzero=True)
-    return {"F": np.concatenate([m, f])}
+    """A wrench (m, f) with f along a coordinate axis (|f| ∈ 1…4) and integer m: hand-computable pitch and axis;
+    m neither across f (pitch 0) nor along it (the axis through the origin)."""
+    while True:
+        f = rp.axis(rng) * rp.choice(rng, (1, 2, 3, 4))
+        m = rp.integers(rng, -4, 4, nonzero=True)
+        if m @ f != 0 and np.any(np.cross(f, m)):
+            return {"F": np.concatenate([m, f])}
 
 
 def _wrench_text(F) -> str:
@@ -120,48 +123,67 @@ class Wrenches(Lesson):
     number = 12
     title = "Wrenches"
     summary = "A force on its line plus a couple make a wrench F = (m, f): a screw with a central axis and a pitch."
+    needs = ("velocity-field", "lines-brackets")
     exercises = (ForceWrench(), WrenchPitch(), CentralAxis())
     camera = ((4.0, -5.0, 3.5), (0.0, 0.5, 0.0))
     text = r"""
-Forces and moments on a rigid body are collected, like velocities (lessons 2–4), into one six-vector.
+Forces and moments on a rigid body are gathered, like velocities ({lesson:twists}), into one six-vector: a
+wrench. It is a screw too, with an axis and a pitch, and any load on a body reduces to one force on one line
+plus a couple along it.
+
+### A force on its line
+
 A force $f$ whose line of action passes through the point $q$ is, in the frame $\{s\}$, the **wrench**
 
 $$F = (m, f), \qquad m = q \times f,$$
 
-where $m$ is the moment of the force about the origin. Any point of the line gives the same $m$:
-sliding $q$ along $f$ adds a multiple of $f\times f = 0$. A pure **couple** $c$ (two equal and
-opposite forces on parallel lines) has no net force: $F = (c, 0)$. A force plus a couple is
-$F = (q\times f + c,\; f)$, and the loads on a body simply add: $F = \sum_i F_i$.
+where $m$, the moment of the force about the origin, comes first. Any point of the line gives the same $m$
+(this is the moment of a line, {lesson:lines-brackets}, times $|f|$). A pure **couple** $c$, two equal and
+opposite forces on parallel lines, has no net force: $F = (c, 0)$. A force plus a couple is
+$F = (q\times f + c,\ f)$, and the loads on a body simply add, $F = \sum_i F_i$.
 
-**Example.** The force $f = (10, 0, 0)$ N through $q = (0, 1, 0)$ m has the moment
-$m = q\times f = (1\cdot 0 - 0\cdot 0,\; 0\cdot 10 - 0\cdot 0,\; 0\cdot 0 - 1\cdot 10) = (0, 0, -10)$ N·m:
-pushing along $+x$ on a line 1 m to the $+y$ side of the origin turns the body clockwise seen from
-above, a negative moment about $z$. So $F = (0, 0, -10, 10, 0, 0)$.
+### Example
 
-**The moment depends on the point.** About a point $P$ the same loads have the moment
-$m_P = m - P\times f = m + f\times P$. This is the velocity field $v_P = v + \omega\times P$ of lesson 4
-with $(\omega, v)$ replaced by $(f, m)$: a wrench is a screw with its halves swapped.
+The force $f = (10, 0, 0)$ N through $q = (0, 1, 0)$ m has the moment
+$m = q\times f = (1\cdot 0 - 0\cdot 0,\ 0\cdot 10 - 0\cdot 0,\ 0\cdot 0 - 1\cdot 10)$: pushing along $+x$ on a line
+1 m to the $+y$ side of the origin turns the body clockwise seen from above, a negative moment about $z$:
 
-**Pitch.** $h = \dfrac{m\cdot f}{f\cdot f}$ (metres) measures the couple along the force. It does not
-depend on the point, since $(P\times f)\cdot f = 0$. A pure force on a line has $h = 0$; a pure
-couple has $h = \infty$.
+$$F = (0, 0, -10,\ 10, 0, 0).$$
 
-**Poinsot's central axis.** Any system of forces and couples on a rigid body is equivalent to one
-force $f$ on one line, the *central axis*, plus a couple $h f$ along that same line. Its point nearest
-the origin is
+### The moment depends on the point
+
+About a point $p$ the same loads have the moment
+
+$$m_p = m - p\times f = m + f\times p .$$
+
+This is the velocity field $v_p = v + \omega\times p$ of {lesson:velocity-field} with $(\omega, v)$ replaced by
+$(f, m)$: a wrench is a screw written with its halves swapped.
+
+### Pitch
+
+$$h = \frac{m\cdot f}{f\cdot f} \quad \text{(metres)}$$
+
+measures the couple along the force. It does not depend on the point, since $(p\times f)\cdot f = 0$. A pure
+force on a line has $h = 0$; a pure couple has $h = \infty$.
+
+### Poinsot's central axis
+
+Any system of forces and couples on a rigid body is equivalent to one force $f$ on one line, the *central
+axis*, plus a couple $hf$ along that same line. Its point nearest the origin is
 
 $$r_0 = \frac{f\times m}{f\cdot f},$$
 
-and indeed $m - r_0\times f = m - \frac{(f\times m)\times f}{f\cdot f} = \frac{(m\cdot f)\,f}{f\cdot f} = h f$.
-On the central axis the moment is smallest and parallel to $f$; at distance $d$ from it,
-$|m_P|^2 = |f|^2 (h^2 + d^2)$. Line, pitch and magnitude $|f|$: the same three things as for a twist.
+and indeed $m - r_0\times f = \frac{(m\cdot f)\,f}{f\cdot f} = hf$. On the central axis the moment is smallest and
+parallel to $f$; at the distance $d$ from it, $|m_p|^2 = |f|^2(h^2 + d^2)$. Line, pitch and magnitude $|f|$:
+the same three things as for a twist.
 
-**In the scene:** the red arrow is the force on its thin line of action, the purple arc the couple,
-and the coloured line the central axis with its pitch. Start with the example: add a couple along
-$x$ and the pitch appears; add a couple along $y$ or $z$ and the central axis moves off the force's
-line, by $f\times c / |f|^2$. Switch the view to *reduced* to see the same wrench as a force on the
-central axis plus a couple along it (Poinsot). The moment field shows $m_P$ at points around the
-axis: it twists about the central axis exactly like a velocity field.
+### In the scene
+
+The red arrow is the force on its thin line of action, the purple arc the couple, and the line coloured by
+pitch the central axis. Start with the example: add a couple along $x$ and the pitch appears; add a couple
+along $y$ or $z$ and the central axis moves off the force's line, by $f\times c/|f|^2$. Switch the view to
+*reduced* to see the same wrench as a force on the central axis plus a couple along it (Poinsot). The moment
+field shows $m_p$ at points around the axis: it twists about the central axis exactly like a velocity field.
 """
 
     def build(self):

@@ -38,14 +38,17 @@ class PowerOfAForce(Exercise):
     title = "The power of a force on a moving body"
 
     def params(self, rng):
-        d = rp.axis(rng)
-        return {
-            "d": d,
-            "q": rp.perpendicular_point(rng, d, -2, 2),
-            "rate": rp.nonzero_int(rng, -3, 3),
-            "f": rp.integers(rng, -3, 3, nonzero=True),
-            "p": rp.integers(rng, -2, 2),
-        }
+        while True:
+            d = rp.axis(rng)
+            p = {
+                "d": d,
+                "q": rp.perpendicular_point(rng, d, -2, 2),
+                "rate": rp.nonzero_int(rng, -3, 3),
+                "f": rp.integers(rng, -3, 3, nonzero=True),
+                "p": rp.integers(rng, -2, 2),
+            }
+            if abs(self.answer(p)) > 1e-9:  # no power at all would be a guess away
+                return p
 
     def prompt(self, p):
         return (
@@ -81,10 +84,13 @@ class ReciprocalPitch(Exercise):
     title = "The pitch that makes a screw reciprocal"
 
     def params(self, rng):
-        d = rp.axis(rng)
-        f = rp.integers(rng, -3, 3)
-        f[np.abs(d) > 0.5] = rp.nonzero_int(rng, -3, 3)  # a force component along the axis
-        return {"d": d, "m": rp.integers(rng, -4, 4, nonzero=True), "f": f}
+        while True:
+            d = rp.axis(rng)
+            f = rp.integers(rng, -3, 3)
+            f[np.abs(d) > 0.5] = rp.nonzero_int(rng, -3, 3)  # a force component along the axis
+            m = rp.integers(rng, -4, 4, nonzero=True)
+            if d @ m != 0:  # else the answer is pitch 0
+                return {"d": d, "m": m, "f": f}
 
     def prompt(self, p):
         return (
@@ -117,11 +123,14 @@ class ConstraintWrench(Exercise):
     title = "A wrench the hinge carries"
 
     def params(self, rng):
-        return {
-            "q": np.append(rp.integers(rng, -2, 2, 2, nonzero=True), 0.0),
-            "mxy": rp.integers(rng, -3, 3, 2),
-            "f": rp.integers(rng, -3, 3, nonzero=True),
-        }
+        while True:
+            p = {
+                "q": np.append(rp.integers(rng, -2, 2, 2, nonzero=True), 0.0),
+                "mxy": rp.integers(rng, -3, 3, 2),
+                "f": rp.integers(rng, -3, 3, nonzero=True),
+            }
+            if abs(self.answer(p)) > 1e-9:
+                return p
 
     def prompt(self, p):
         return (
@@ -157,48 +166,72 @@ class PowerReciprocity(Lesson):
     number = 13
     title = "Power and reciprocity"
     summary = "A wrench does work ω·m + v·f on a twist; when that is zero the screws are reciprocal: joint constraints."
+    needs = ("adjoint", "lines-brackets", "wrenches")
     exercises = (PowerOfAForce(), ReciprocalPitch(), ConstraintWrench())
     camera = ((4.5, -5.0, 3.5), (0.6, 0.3, 0.3))
     text = r"""
-A wrench $F = (m, f)$ acting on a body that moves with the twist $V = (\omega, v)$ (both in the same
-frame) delivers the **power**
+A wrench acting on a moving body does work. The rate of that work pairs a twist with a wrench, and when it
+is zero the two screws are called reciprocal: that is how joints hold loads without moving.
+
+### Power
+
+A wrench $F = (m, f)$ acting on a body that moves with the twist $V = (\omega, v)$, both in one frame,
+delivers the **power**
 
 $$P = V\circ F = \omega\cdot m + v\cdot f \quad \text{(watts)}.$$
 
-Why: a force $f$ at the point $q$ delivers $f\cdot v_q$, with $v_q = v + \omega\times q$ the velocity
-of that point, and $f\cdot(\omega\times q) = \omega\cdot(q\times f)$; a couple $c$ delivers
-$\omega\cdot c$. Add them and $m = q\times f + c$ appears. The power is a physical number, so it is
-the same in every frame: $\mathrm{Ad}_T$ moves twists and $\mathrm{Ad}_T^{-\mathsf T}$ moves wrenches
-exactly so that $V_a\circ F_a = V_b\circ F_b$.
+A force $f$ at the point $q$ delivers $f\cdot v_q$ with $v_q = v + \omega\times q$, and
+$f\cdot(\omega\times q) = \omega\cdot(q\times f)$; a couple $c$ delivers $\omega\cdot c$. Add them and
+$m = q\times f + c$ appears.
 
-**Reciprocal screws.** $V$ and $F$ are *reciprocal* when $V\circ F = 0$: the wrench does no work on
-that motion. In terms of the two screw axes (pitches $h_1, h_2$, distance $d$ and angle $\alpha$
-between the axes, both measured along their common normal)
+### Power does not depend on the frame
+
+The power is a physical number, so $V_a\circ F_a = V_b\circ F_b$. Twists change frame by the adjoint
+({lesson:adjoint}); for the power to stay the same, wrenches must change by its transpose:
+
+$$V_a = \mathrm{Ad}_{T_{ab}}V_b, \qquad F_b = \mathrm{Ad}_{T_{ab}}^{\mathsf T}F_a, \qquad
+F_a = \mathrm{Ad}_{T_{ba}}^{\mathsf T}F_b .$$
+
+### Reciprocal screws
+
+$V$ and $F$ are *reciprocal* when $V\circ F = 0$: the wrench does no work on that motion. In terms of the two
+screw axes (pitches $h_1$, $h_2$, distance $d$ and angle $\alpha$ measured along their common normal, as for
+the mutual moment of {lesson:lines-brackets}),
 
 $$V\circ F = |\omega|\,|f|\,\big((h_1 + h_2)\cos\alpha - d\sin\alpha\big).$$
 
-Two lines ($h_1 = h_2 = 0$) are reciprocal exactly when $d\sin\alpha = 0$: they meet or are parallel.
-A pure couple is reciprocal to every pure translation, and a couple is reciprocal to a rotation when
-it is perpendicular to the axis.
+Two lines ($h_1 = h_2 = 0$) are reciprocal exactly when they meet or are parallel. A pure couple is
+reciprocal to every pure translation, and a couple is reciprocal to a turn when it is across the axis.
 
-**Example.** The hinge about the vertical line through $(1, 0, 0)$ has $S = (0, 0, 1, 0, -1, 0)$.
-The force $(0, 2, 0)$ N through $(1, 0, 0)$ has $F = (0, 0, 2, 0, 2, 0)$, and
-$S\circ F = 1\cdot 2 + (-1)\cdot 2 = 0$: its line meets the axis, so it cannot turn the hinge. Moved
-to $(2, 0, 0)$ it has $m = (0, 0, 4)$ and $S\circ F = 2$ W per rad/s: a torque of 2 N·m about the axis.
+### Example
 
-**Joint constraints.** A joint lets a body move along some twists; the wrenches it can carry without
-moving (the reactions of its bearings) are the ones reciprocal to all of them. For $k$ independent
-freedoms they form a $(6-k)$-dimensional system, `reciprocal_wrenches(twists)`: a hinge carries 5
-(every force whose line meets or is parallel to the axis, and every couple perpendicular to it),
-a slider 5 (forces perpendicular to the slide, every couple), a cylindrical joint 4. What is left, the
-part of a wrench that *does* work on the freedom, is what the joint's motor must supply (lesson 12).
+The hinge about the vertical line through $(1, 0, 0)$ has $S = (0, 0, 1, 0, -1, 0)$. The force $(0, 2, 0)$ N
+through $(1, 0, 0)$ has $F = (0, 0, 2, 0, 2, 0)$, and
 
-**In the scene:** the blue line is the joint's screw (its twist at rate $\dot\theta$; the arrows show
-$\omega$ and the velocity $v_q$ of the point where the force acts), the red arrow the force at $q$
-with the couple $c$, and the other line the wrench's axis. The readout gives the power both ways.
-Start at the example ($P = 0$), then move $q_x$; try a couple about $z$, then about $x$; change the
-joint to helical and find where the force must act for $P = 0$ again. *Constraint wrenches* draws a
-basis of the wrenches the joint carries (their pitches vary: all are reciprocal to the joint).
+$$S\circ F = 1\cdot 2 + (-1)\cdot 2 = 0 :$$
+
+its line meets the axis, so it cannot turn the hinge. Moved to $(2, 0, 0)$ it has $m = (0, 0, 4)$ and
+$S\circ F = 2$ W per rad/s: a torque of 2 N·m about the axis.
+
+### Joint constraints
+
+A joint lets a body move along some twists; the wrenches it carries without moving (the reactions of its
+bearings) are those reciprocal to all of them. For $k$ independent freedoms they form a system of dimension
+
+$$6 - k ,$$
+
+`reciprocal_wrenches(twists)`: a hinge carries 5 (every force whose line meets or is parallel to the axis, and
+every couple across it), a slider 5 (forces across the slide, every couple), a cylindrical joint 4. What is
+left, the part of a wrench that *does* work on the freedom, is what the joint's motor must supply.
+
+### In the scene
+
+The blue line is the joint's screw (its twist at rate $\dot\theta$; the arrows show $\omega$ and the velocity $v_q$
+of the point where the force acts), the red arrow the force at $q$ with the couple $c$, and the other line the
+wrench's axis. The readout gives the power both ways. Start at the example ($P = 0$), then move $q_x$; try a
+couple about $z$, then about $x$; change the joint to helical and find where the force must act for $P = 0$
+again. *Constraint wrenches* draws a basis of the wrenches the joint carries (their pitches vary: all are
+reciprocal to the joint).
 """
 
     def build(self):

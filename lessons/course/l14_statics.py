@@ -28,7 +28,7 @@ def _arm(rng, turns=QUARTERS) -> dict:
 
 def _arm_text(p) -> str:
     return (
-        f"A planar 3R arm with links $L = {vec(p['L'])}$ m (joints about $z$, stretched along $x$ at home, "
+        f"A planar 3R arm with links $\\ell = {vec(p['L'])}$ m (joints about $z$, stretched along $x$ at home, "
         f"the tool frame at the end) stands at $\\theta = {angles_tex(p['theta'])}$."
     )
 
@@ -38,9 +38,12 @@ class TipForceTorques(Exercise):
     title = "Torques that hold a force at the tool"
 
     def params(self, rng):
-        p = _arm(rng)
-        p["f"] = np.append(rp.integers(rng, -3, 3, 2, nonzero=True), 0.0)
-        return p
+        while True:
+            p = _arm(rng)
+            p["f"] = np.append(rp.integers(rng, -3, 3, 2, nonzero=True), 0.0)
+            tau = np.round(self.answer(p), 9)
+            if np.any(tau) and not np.allclose(tau, p["f"]):  # carried by the structure alone, or f by chance
+                return p
 
     def prompt(self, p):
         return (
@@ -75,9 +78,12 @@ class PayloadTorques(Exercise):
     title = "The UR5 holding a payload"
 
     def params(self, rng):
-        theta = np.zeros(6)
-        theta[1:5] = [rp.choice(rng, QUARTERS[:3]) for _ in range(4)]
-        return {"theta": theta, "mass": rp.choice(rng, (1, 2, 3, 4, 5))}
+        while True:
+            theta = np.zeros(6)
+            theta[1:5] = [rp.choice(rng, QUARTERS[:3]) for _ in range(4)]
+            p = {"theta": theta, "mass": rp.choice(rng, (1, 2, 3, 4, 5))}
+            if np.count_nonzero(np.round(self.answer(p), 9)) >= 2:  # not a payload straight above the joints
+                return p
 
     def _state(self, p):
         robot = sc.load_robot("ur5")
@@ -89,7 +95,7 @@ class PayloadTorques(Exercise):
         pts = ", ".join(f"$q_{i + 1} = {vec(axes.point[i], 3)}$" for i in (1, 2, 3))
         return (
             f"The UR5 stands at $\\theta = {angles_tex(p['theta'])}$ with its tool origin at $p = {vec(tool, 3)}$ m "
-            f"and holds a ${num(p['mass'])}$ kg payload there, still (take $g = {num(G)}$ m/s², gravity along "
+            f"and holds still a payload weighing ${num(p['mass'] * G)}$ N there (gravity along "
             f"$-z$). Joints 2, 3 and 4 turn about lines along $+y$ through {pts} m. "
             "Find their torques $(\\tau_2, \\tau_3, \\tau_4)$ (N·m)."
         )
@@ -101,9 +107,10 @@ class PayloadTorques(Exercise):
 
     def hint(self, p):
         return (
-            r"The wrench the tool exerts holds the payload up: $f = (0, 0, mg)$ at $p$. Joint $i$ must supply "
+            r"The wrench the tool exerts holds the payload up: $f = (0, 0, w)$ at $p$, $w$ the weight. Joint $i$ "
+            r"must supply "
             r"the moment of that force about its axis, $\tau_i = \hat y\cdot\big((p - q_i)\times f\big) = "
-            r"-(p_x - q_{i,x})\,mg$."
+            r"-(p_x - q_{i,x})\,w$."
         )
 
     def solution(self, p):
@@ -111,7 +118,7 @@ class PayloadTorques(Exercise):
         w = p["mass"] * G
         arms = ", ".join(num(tool[0] - axes.point[i][0], 3) for i in (1, 2, 3))
         return (
-            f"$mg = {num(w)}$ N; the lever arms $p_x - q_{{i,x}}$ are ${arms}$ m, so "
+            f"$w = {num(w)}$ N; the lever arms $p_x - q_{{i,x}}$ are ${arms}$ m, so "
             f"$(\\tau_2, \\tau_3, \\tau_4) = {vec(self.answer(p), 3)}$ N·m."
         )
 
@@ -121,10 +128,12 @@ class WrenchFromTorques(Exercise):
     title = "What the motors push with"
 
     def params(self, rng):
-        p = _arm(rng)
-        p["theta"][1] = rp.choice(rng, (math.pi / 2, -math.pi / 2))  # not stretched or folded: not singular
-        p["tau"] = rp.integers(rng, -3, 3, nonzero=True)
-        return p
+        while True:
+            p = _arm(rng)
+            p["theta"][1] = rp.choice(rng, (math.pi / 2, -math.pi / 2))  # not stretched or folded: not singular
+            p["tau"] = rp.integers(rng, -3, 3, nonzero=True)
+            if not np.allclose(self.answer(p), p["tau"]):
+                return p
 
     def prompt(self, p):
         return (
@@ -167,40 +176,56 @@ class Statics(Lesson):
     number = 14
     title = "Statics: τ = Jᵀ F"
     summary = "The joint torques that hold a wrench at the tool are τ = Jᵀ(θ) F: each is a joint screw ∘ the wrench."
+    needs = ("jacobian", "singularities", "power-reciprocity")
     exercises = (TipForceTorques(), PayloadTorques(), WrenchFromTorques())
     camera = ((2.5, -4.5, 3.5), (1.2, 0.5, 0.5))
     text = r"""
-An arm at rest at $\theta$ presses on its surroundings with the wrench $F$ at the tool. What torques
-must its motors supply? Use power (lesson 11): for any small joint motion $\dot\theta$ the motors'
-power $\tau\cdot\dot\theta$ must equal the power the tool delivers, $V\circ F$, with $V = J(\theta)\dot\theta$.
-So $\tau^{\mathsf T}\dot\theta = F^{\mathsf T} J\dot\theta$ for every $\dot\theta$, and
+An arm at rest at $\theta$ presses on its surroundings with the wrench $F$ at the tool. Which torques must its
+motors supply? Power answers it in one line.
+
+### Virtual power
+
+For any small joint motion $\dot\theta$ the motors' power $\tau\cdot\dot\theta$ must equal the power the tool
+delivers, $V\circ F$ with $V = J(\theta)\dot\theta$ ({lesson:power-reciprocity}). So
+$\tau^{\mathsf T}\dot\theta = F^{\mathsf T}J\dot\theta$ for every $\dot\theta$, and
 
 $$\tau = J^{\mathsf T}(\theta)\,F, \qquad \tau_i = J_i(\theta)\circ F .$$
 
-Each torque is the power of the wrench on that joint's current screw: the moment of $F$ about the
-joint's axis (a prismatic joint: the force along its slide). Use the pair of the same frame:
-$\tau = J_s^{\mathsf T}F_s = J_b^{\mathsf T}F_b$ (`joint_torques(J, F)`). Here $F$ is the wrench the
-tool exerts on the environment; the environment pushes back with $-F$.
+Each torque is the power of the wrench on that joint's current screw: the moment of $F$ about the joint's
+axis (for a prismatic joint, the force along its slide). Use the pair of one frame:
+$\tau = J_s^{\mathsf T}F_s = J_b^{\mathsf T}F_b$ (`joint_torques(J, F)`). Here $F$ is the wrench the tool exerts
+on its surroundings; they push back with $-F$.
 
-**Example.** The planar 3R with 1 m links at $\theta = (0, \pi/2, 0)$ has its joints at $(0, 0)$,
-$(1, 0)$, $(1, 1)$ and the tool at $(1, 2)$. The tool pushes with $f = (1, 0, 0)$ N: about each joint
-the moment is $\big((p - q_i)\times f\big)_z = -(p_y - q_{i,y}) f_x$, so $\tau = (-2, -2, -1)$ N·m.
-A push along $y$, $f = (0, 1, 0)$, gives $\tau = (1, 0, 0)$: joints 2 and 3 lie on the force's line,
-it has no lever arm about them.
+### Example
 
-**Singular configurations carry some wrenches for free.** The wrenches with $J^{\mathsf T}F = 0$ are the
-ones reciprocal to every joint screw: the structure holds them with no torque at all. Away from
-singularities a 6-joint arm has none; at a singularity (lesson 9) there is at least one, and near a
-singularity the wrenches close to it need only small torques: the arm can push hard that way with
-weak motors (and, the other side of the coin, it can hardly move that way). The planar arm
-always carries the out-of-plane wrenches ($f_z$, $m_x$, $m_y$) in its bearings.
+The planar 3R with 1 m links at $\theta = (0, \pi/2, 0)$ has its joints at $(0, 0)$, $(1, 0)$, $(1, 1)$ and the
+tool at $(1, 2)$. The tool pushes with $f = (1, 0, 0)$ N: about each joint the moment is
+$\big((p - q_i)\times f\big)_z = -(p_y - q_{i,y})\,f_x$, so
 
-**In the scene:** set the joints and the tool's force $f$ and couple $c$ (in space axes, at the tool
-origin), or drag the small handle at the tip of the force arrow. The blue and red arrows along the
-joint axes are the torques (blue: positive about the joint's axis, red: negative); the chart below
-the readout shows them as bars. Try the example; stretch the arm ($\theta_2 = 0$) and push along it;
-hang a weight ($f_z > 0$ on the UR5: the tool holds the load up) and watch the shoulder work hardest.
-The UR5 is drawn {scale}× enlarged.
+$$\tau = (-2, -2, -1) \text{ N·m}.$$
+
+A push along $y$, $f = (0, 1, 0)$, gives $\tau = (1, 0, 0)$: joints 2 and 3 lie on the force's line, which has
+no lever arm about them.
+
+### Singular poses carry some wrenches for free
+
+The wrenches with
+
+$$J^{\mathsf T}(\theta)\,F = 0$$
+
+are those reciprocal to every joint screw: the structure holds them with no torque at all. Away from
+singularities a 6-joint arm has none; at a singularity ({lesson:singularities}) there is at least one, and near
+one the wrenches close to it need only small torques: the arm can push hard that way with weak motors (and,
+the other side of the coin, it can hardly move that way). The planar arm always carries the out-of-plane
+wrenches ($f_z$, $m_x$, $m_y$) in its bearings.
+
+### In the scene
+
+Set the joints and the tool's force $f$ and couple $c$ (in space axes, at the tool origin), or drag the small
+handle at the tip of the force arrow. The arrows along the joint axes are the torques, blue for positive about
+the joint's axis and red for negative; the chart below the readout shows them as bars. Try the example; stretch
+the arm ($\theta_2 = 0$) and push along it; hang a weight ($f_z > 0$ on the UR5: the tool holds the load up)
+and watch the shoulder work hardest. The UR5 is drawn {scale}× enlarged.
 """.replace("{scale}", f"{UR5_SCALE:g}")
 
     def build(self):
