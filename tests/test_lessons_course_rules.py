@@ -99,7 +99,10 @@ def test_one_symbol_one_meaning(cls):
     for text in _all_texts(cls):
         math = " ".join(tex for tex, _ in mathtext.fragments(text))
         for pattern, instead in conventions.FORBIDDEN:
-            assert pattern not in math, f"{cls.id}: {pattern!r} in {math[:120]!r}: {instead}"
+            found = re.search(r"(?<![A-Za-z_\\])" + re.escape(pattern), math)
+            assert not found, (
+                f"{cls.id}: {pattern!r} in {math[max(0, found.start() - 60) : found.end() + 20]!r}: {instead}"
+            )
         assert not re.search(r"(?<![A-Za-z\\])W(?![A-Za-z])", math), f"{cls.id}: a wrench is F, never W"
 
 

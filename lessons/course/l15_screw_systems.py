@@ -37,7 +37,7 @@ def _perpendicular_pair(d, h1, h2) -> np.ndarray:
 class SpanDimension(Exercise):
     key = "span"
     title = "Dimension of a span and of its reciprocal"
-    labels = ("n", "6 - n")
+    labels = ("r", "6 - r")
 
     def params(self, rng):
         family = int(rng.integers(3))
@@ -56,7 +56,7 @@ class SpanDimension(Exercise):
     def prompt(self, p):
         lines = ", ".join(f"$V_{i + 1} = {vec(V)}$" for i, V in enumerate(p["S"]))
         return (
-            f"The joints of a mechanism have the unit twists {lines}. Find the dimension $n$ of the screw system "
+            f"The joints of a mechanism have the unit twists {lines}. Find the dimension $r$ of the screw system "
             "they span and the dimension of the system of wrenches reciprocal to all of them."
         )
 
@@ -66,16 +66,33 @@ class SpanDimension(Exercise):
 
     def hint(self, p):
         return (
-            r"$n$ is the rank of the matrix whose rows are the twists. The reciprocal wrenches $F$ solve "
-            r"$V_i^{\mathsf T}F = 0$ for every $i$ (the reciprocal product $\omega\cdot m + v\cdot f$ is a plain dot "
-            r"product), so they form the null space: $6 - n$ dimensions."
+            r"$r$ is the rank of the matrix whose rows are the twists: find which twists are combinations of the "
+            r"others. The reciprocal wrenches $F$ solve $V_i^{\mathsf T}F = 0$ for every $i$ (the reciprocal product "
+            r"$\omega\cdot m + v\cdot f$ is a plain dot product), so they form the null space: $6 - r$ dimensions."
         )
 
     def solution(self, p):
         n, r = self.answer(p)
+        basis, notes = [], []
+        for i, V in enumerate(p["S"]):
+            if basis:
+                B = np.array([p["S"][j] for j in basis])
+                c = np.linalg.lstsq(B.T, V, rcond=None)[0]
+                if np.allclose(B.T @ c, V, atol=1e-9):
+                    combo = " ".join(
+                        f"{'-' if x < 0 else '+'} {'' if abs(abs(x) - 1) < 1e-9 else num(abs(x))}V_{j + 1}"
+                        for x, j in zip(c, basis)
+                        if abs(x) > 1e-9
+                    )
+                    combo = combo[2:] if combo.startswith("+ ") else "-" + combo[2:]
+                    notes.append(f"$V_{i + 1} = {combo or '0'}$")
+                    continue
+            basis.append(i)
+        kept = ", ".join(f"V_{j + 1}" for j in basis)
+        dependent = (" and " + ", ".join(notes)) if notes else " (no twist is a combination of the others)"
         return (
-            f"Row-reducing the {len(p['S'])} twists leaves ${num(n)}$ independent rows, so $n = {num(n)}$ and the "
-            f"reciprocal wrenches form a ${num(r)}$-system: $(n, 6 - n) = ({num(n)}, {num(r)})$."
+            f"${kept}$ are independent{dependent}, so $r = {num(n)}$ and the reciprocal wrenches form a "
+            f"${num(r)}$-system: $(r, 6 - r) = ({num(n)}, {num(r)})$."
         )
 
 
@@ -165,50 +182,66 @@ class ScrewSystems(Lesson):
     number = 15
     title = "Screw systems and the cylindroid"
     summary = "All combinations of a few screws, the wrenches reciprocal to them, and the surface two screws span."
+    needs = ("lines-brackets", "power-reciprocity")
     exercises = (SpanDimension(), PrincipalPitches(), CylindroidMember())
     camera = ((4.0, -5.0, 3.0), (0.0, 0.0, 0.5))
     text = r"""
-Twists add: if a body can move with the twists $V_1, \dots, V_k$ (say, the joints of a chain
-at one instant), it can move with every combination $\sum_i c_i V_i$. These combinations form a
-linear subspace of $\mathbb{R}^6$, the **screw system** spanned by the set; its dimension $n$
-($1 \le n \le 6$) is the rank of the $k \times 6$ matrix with rows $V_i$. A hinge alone spans
-a 1-system, a spherical joint (three hinges through one point) a 3-system, a free body the
+Twists add, so a few screws span a whole family of motions, a screw system; the wrenches that do no work on
+any of them form another. Two screws span the most famous of these families, the cylindroid.
+
+### The span of a set of screws
+
+If a body can move with the twists $V_1, \dots, V_k$ (say, the joints of a chain at one instant), it can move with
+every combination of them. These combinations form a linear subspace of $\mathbb{R}^6$, the **screw system**
+spanned by the set, of dimension
+
+$$r = \operatorname{rank}\begin{bmatrix} V_1 & \cdots & V_k \end{bmatrix}, \qquad 1 \le r \le 6 .$$
+
+A hinge alone spans a 1-system, a spherical joint (three hinges through one point) a 3-system, a free body the
 whole 6-system.
 
-The **reciprocal system** is the set of wrenches $F = (m, f)$ that do no work on any twist of
-the span: $V_i \circ F = \omega_i\cdot m + v_i\cdot f = 0$ for all $i$. Being a null space it
-has dimension $6 - n$. These are the wrenches the mechanism holds without any joint effort,
-its constraint wrenches. For the spherical joint they are all forces through its centre
-(pure forces $(0, f)$ when the centre is the origin). Between a unit twist of pitch $h_1$ and a
-unit wrench of pitch $h_2$ whose axes are at angle $\alpha$ and distance $d$,
+### The reciprocal system
 
-$$V \circ F = (h_1 + h_2)\cos\alpha - d\sin\alpha,$$
+The **reciprocal system** is the set of wrenches $F = (m, f)$ that do no work on any twist of the span
+({lesson:power-reciprocity}):
 
-with $d = (q_2 - q_1)\cdot\hat n$ measured along $\hat n = \hat s_1\times\hat s_2/|\hat s_1\times\hat s_2|$
-and $\alpha$ measured from $\hat s_1$ to $\hat s_2$ about $\hat n$. So a force ($h_2 = 0$) is reciprocal
-to a hinge ($h_1 = 0$) exactly when the two lines meet or are parallel.
+$$V_i\circ F = \omega_i\cdot m + v_i\cdot f = 0 \quad \text{for all } i, \qquad \dim = 6 - r .$$
 
-**The cylindroid.** Two screws $A$, $B$ with non-parallel axes span a 2-system. Among its
-members $\cos\varphi\,V_a + \sin\varphi\,V_b$ two **principal screws** $V_a$, $V_b$ cross at
-right angles at the centre; every other member meets their common perpendicular, the **nodal
-axis** $\hat n = \hat\omega_a\times\hat\omega_b$, at right angles, at height and with pitch
+These are the wrenches the mechanism holds without any joint effort, its constraint wrenches. For the
+spherical joint they are all forces through its centre (pure forces $(0, f)$ when the centre is the origin).
+Between a unit twist of pitch $h_1$ and a unit wrench of pitch $h_2$ the product is
+$(h_1 + h_2)\cos\alpha - d\sin\alpha$, so a force is reciprocal to a hinge exactly when their lines meet or are
+parallel.
+
+### The cylindroid
+
+Two screws $A$, $B$ with non-parallel axes span a 2-system. Among its members $\cos\varphi\,V_a + \sin\varphi\,V_b$
+two **principal screws** $V_a$, $V_b$ cross at right angles at the centre; every other member meets their common
+perpendicular, the **nodal axis** $\hat n = \hat\omega_a\times\hat\omega_b$, at right angles, at the height and
+with the pitch
 
 $$z(\varphi) = (h_b - h_a)\sin\varphi\cos\varphi, \qquad h(\varphi) = h_a\cos^2\varphi + h_b\sin^2\varphi .$$
 
 The axes sweep a ruled surface, the cylindroid (Plücker's conoid), between $z = \pm(h_b - h_a)/2$.
 
-**Example.** $A$ is a hinge on the $x$ axis, $B$ a hinge along $y$ through $(0, 0, 1)$. Then
-$\cos\varphi A + \sin\varphi B = (\cos\varphi, \sin\varphi, 0,\ -\sin\varphi, 0, 0)$ has pitch
-$-\sin\varphi\cos\varphi = -\tfrac12\sin 2\varphi$: the principal pitches are $\mp\tfrac12$ at
-$\varphi = \pm 45°$, on the lines through the centre $(0, 0, \tfrac12)$ along
-$(1, \pm 1, 0)/\sqrt2$. The force along the nodal axis (the $z$ axis) meets every screw of the
-surface at right angles, so it is reciprocal to all of them.
+### Example
 
-**In the scene:** the generators $A$ and $B$ (set their distance, angle and pitches), the
-cylindroid's axes coloured by pitch from low (blue) to high (red), the nodal axis (black) and
-the member $\cos\varphi A + \sin\varphi B$ picked by the slider $\varphi$, drawn with its pitch. Tick
-*reciprocal wrenches* to draw a basis of the $6 - n$ wrenches reciprocal to the span. Make the
-axes parallel ($\alpha = 0$) and the cylindroid collapses into a plane of parallel screws.
+$A$ is a hinge on the $x$ axis, $B$ a hinge along $y$ through $(0, 0, 1)$. Then
+
+$$\cos\varphi\,A + \sin\varphi\,B = (\cos\varphi, \sin\varphi, 0,\ -\sin\varphi, 0, 0),$$
+
+of pitch $-\sin\varphi\cos\varphi = -\tfrac12\sin 2\varphi$: the principal pitches are $\mp\tfrac12$, at
+$\varphi = \pm 45°$, on the lines through the centre $(0, 0, \tfrac12)$ along $(1, \pm 1, 0)/\sqrt2$. The force along
+the nodal axis (the $z$ axis) meets every screw of the surface at right angles, so it is reciprocal to all of
+them.
+
+### In the scene
+
+The generators $A$ and $B$ (set their distance, angle and pitches), the cylindroid's axes coloured by pitch from
+low (blue) to high (red), the nodal axis (black) and the member $\cos\varphi\,A + \sin\varphi\,B$ picked by the
+slider $\varphi$, drawn with its pitch. Tick *reciprocal wrenches* to draw a basis of the $6 - r$ wrenches
+reciprocal to the span. Make the axes parallel ($\alpha = 0$) and the cylindroid collapses into a plane of
+parallel screws.
 """
 
     def build(self):

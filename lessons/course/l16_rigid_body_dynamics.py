@@ -14,7 +14,7 @@ from screwlab.lessons.latexfmt import WRENCH, mat, num, vec
 from screwlab.lessons.lesson import Lesson
 from screwlab.primitives import ArrowsView, FrameView, ScrewAxisView, WrenchView, palette
 
-MOMENTUM = ("J_x", "J_y", "J_z", "l_x", "l_y", "l_z")
+MOMENTUM = (r"H_{\omega,x}", r"H_{\omega,y}", r"H_{\omega,z}", "H_{v,x}", "H_{v,y}", "H_{v,z}")
 HEIGHT = 1.3  # m: the fixed frame of the scene sits this high above the floor grid
 L_SCALE, H_SCALE, F_SCALE = 0.15, 0.6, 0.04  # arrow lengths per kg·m/s, per kg·m²/s, per N
 
@@ -35,7 +35,7 @@ def _inertia_params(rng) -> dict:
 
 def _given(p) -> str:
     return (
-        f"A body of mass $m = {num(p['m'])}$ kg has its centre of mass at $c = {vec(p['c'])}$ m and, about the "
+        f"A body of mass $m = {num(p['m'])}$ kg has its centre of mass at $r_c = {vec(p['c'])}$ m and, about the "
         f"centre of mass, the inertia $I_c = {mat(np.diag(p['I']))}$ kg·m² (axes of the frame)."
     )
 
@@ -58,34 +58,36 @@ class InertiaAboutOrigin(Exercise):
 
     def hint(self, p):
         return (
-            r"The parallel-axis theorem in matrix form: $I_c + m[c]^{\mathsf T}[c]$, and "
-            r"$[c]^{\mathsf T}[c] = |c|^2 I - c\,c^{\mathsf T}$."
+            r"The parallel-axis theorem in matrix form: $I_c + m[r_c]^{\mathsf T}[r_c]$, and "
+            r"$[r_c]^{\mathsf T}[r_c] = |r_c|^2 I - r_c\,r_c^{\mathsf T}$."
         )
 
     def solution(self, p):
         c = p["c"]
         shift = float(c @ c) * np.eye(3) - np.outer(c, c)
         return (
-            f"$|c|^2 = {num(c @ c)}$, so $[c]^{{\\mathsf T}}[c] = {mat(shift)}$ and "
-            f"$I_c + m[c]^{{\\mathsf T}}[c] = {mat(self.answer(p))}$."
+            f"$|r_c|^2 = {num(c @ c)}$, so $[r_c]^{{\\mathsf T}}[r_c] = {mat(shift)}$ and "
+            f"$I_c + m[r_c]^{{\\mathsf T}}[r_c] = {mat(self.answer(p))}$."
         )
 
 
 class Momentum(Exercise):
     key = "momentum"
-    title = "Momentum P = N V"
+    title = "Momentum H = N V"
     labels = MOMENTUM
 
     def params(self, rng):
-        p = _inertia_params(rng)
-        p["c"] = rp.integers(rng, -1, 1, nonzero=True)
-        p["V"] = rp.integers(rng, -2, 2, 6, nonzero=True)
-        return p
+        while True:
+            p = _inertia_params(rng)
+            p["c"] = rp.integers(rng, -1, 1, nonzero=True)
+            p["V"] = rp.integers(rng, -2, 2, 6, nonzero=True)
+            if not np.allclose(self.answer(p), p["V"]):
+                return p
 
     def prompt(self, p):
         return _given(p) + (
             f" It moves with the twist $V = (\\omega, v) = {vec(p['V'])}$ (frame coordinates). Find its momentum "
-            r"$P = N V = (J, l)$: the angular momentum about the origin and the linear momentum."
+            r"$H = N V = (H_\omega, H_v)$: the angular momentum about the origin and the linear momentum."
         )
 
     def answer(self, p):
@@ -94,7 +96,7 @@ class Momentum(Exercise):
     def hint(self, p):
         return (
             r"The centre of mass moves with $v_c = v + \omega\times c$, so $l = m\,v_c$; then "
-            r"$J = I_c\,\omega + c \times l$ (spin about the centre of mass plus the moment of $l$)."
+            r"$H_\omega = I_c\,\omega + r_c \times H_v$ (spin about the centre of mass plus the moment of $H_v$)."
         )
 
     def solution(self, p):
@@ -102,9 +104,9 @@ class Momentum(Exercise):
         vc = sc.point_velocity(p["V"], c)
         P = self.answer(p)
         return (
-            f"$v_c = {vec(v)} + {vec(w)}\\times{vec(c)} = {vec(vc)}$, $l = {vec(P[3:])}$; "
-            f"$I_c\\omega = {vec(np.diag(p['I']) @ w)}$, $c\\times l = {vec(np.cross(c, P[3:]))}$, "
-            f"so $P = {vec(P)}$."
+            f"$v_c = {vec(v)} + {vec(w)}\\times{vec(c)} = {vec(vc)}$, $H_v = m v_c = {vec(P[3:])}$; "
+            f"$I_c\\omega = {vec(np.diag(p['I']) @ w)}$, $r_c\\times H_v = {vec(np.cross(c, P[3:]))}$, "
+            f"so $H = {vec(P)}$."
         )
 
 
@@ -127,7 +129,7 @@ class GyroscopicWrench(Exercise):
             f"In a frame at its centre of mass, a body has $m = {num(p['m'])}$ kg and principal inertia "
             f"$I_c = {mat(np.diag(p['I']))}$ kg·m². Its twist is $V = ({vec(p['w'])[1:-1]}, {vec(p['v'])[1:-1]})$ "
             f"and its twist acceleration $\\dot V = {vec(p['dV'])}$ (body frame). Which total wrench "
-            r"$W = N\dot V + \{V, NV\}$ acts on it?"
+            r"$F = N\dot V + \{V, NV\}$ acts on it?"
         )
 
     def answer(self, p):
@@ -147,7 +149,7 @@ class GyroscopicWrench(Exercise):
         return (
             f"$N\\dot V = {vec(sc.momentum(sc.spatial_inertia(m, I), p['dV']))}$; "
             f"$\\omega\\times I_c\\omega = {vec(w)}\\times{vec(I @ w)} = {vec(np.cross(w, I @ w))}$ (gyroscopic), "
-            f"$\\omega\\times m v = {vec(np.cross(w, m * v))}$; so $W = {vec(self.answer(p))}$."
+            f"$\\omega\\times m v = {vec(np.cross(w, m * v))}$; so $F = {vec(self.answer(p))}$."
         )
 
 
@@ -155,61 +157,82 @@ class RigidBodyDynamics(Lesson):
     id = "rigid-body-dynamics"
     number = 16
     title = "Rigid-body dynamics in screw form"
-    summary = "Spatial inertia N, momentum P = N V, and the wrench N V̇ + {V, N V} that moves a rigid body."
+    summary = "Spatial inertia N, momentum H = N V, and the wrench N V̇ + {V, N V} that moves a rigid body."
+    needs = ("lines-brackets", "power-reciprocity", "wrenches")
     exercises = (InertiaAboutOrigin(), Momentum(), GyroscopicWrench())
     duration = 6.0
     camera = ((1.7, -2.3, 2.1), (0.0, 0.0, HEIGHT - 0.1))
     text = r"""
-A twist $V = (\omega, v)$ says how a rigid body moves; its **momentum** says how much motion it carries.
-The linear momentum $l = m\,v_c$ ($v_c = v + \omega\times c$ is the velocity of the centre of mass $c$)
-and the angular momentum $J$ about the origin are both linear in $V$, so one $6\times6$ matrix, the
-**spatial inertia** $N$, gives both:
+A twist says how a rigid body moves; its momentum says how much motion it carries. In screw form Newton's and
+Euler's laws become one equation between a wrench and the rate of change of a momentum.
 
-$$P = \begin{bmatrix} J \\ l \end{bmatrix} = N V, \qquad
-N = \begin{bmatrix} I_c + m[c]^{\mathsf T}[c] & m[c] \\ m[c]^{\mathsf T} & m\,I \end{bmatrix}.$$
+### Momentum and spatial inertia
 
-Here $m$ is the mass, $I_c$ the inertia about the centre of mass (in the frame's axes) and $[c]$ the skew
-matrix of the centre of mass. The upper-left block is the parallel-axis theorem, the inertia about the
-origin. In a frame at the centre of mass ($c = 0$), $N = \mathrm{diag}(I_c, m I)$. $N$ is symmetric
-and positive definite, the kinetic energy is $\tfrac12 V^{\mathsf T} N V = \tfrac12 V\circ P$, and $P$
-changes frame the way a wrench does.
+The linear momentum $m\,v_c$ (with $v_c = v + \omega\times r_c$ the velocity of the centre of mass $r_c$) and the
+angular momentum about the origin are both linear in $V$, so one $6\times6$ matrix, the **spatial inertia**
+$N$, gives both:
 
-**The equation of motion.** Newton's and Euler's laws become one line: the total wrench on the body is
-the rate of change of its momentum,
+$$H = \begin{bmatrix} H_\omega \\ H_v \end{bmatrix} = N V, \qquad
+N = \begin{bmatrix} I_c + m[r_c]^{\mathsf T}[r_c] & m[r_c] \\ m[r_c]^{\mathsf T} & m\,I \end{bmatrix}.$$
 
-$$W = N\dot V + \{V, NV\}, \qquad
-\{(\omega, v), (J, l)\} = (\omega\times J + v\times l,\ \omega\times l) = -\mathrm{ad}_V^{\mathsf T}\, P.$$
+Here $m$ is the mass, $I_c$ the rotational inertia about the centre of mass (in the frame's axes) and $[r_c]$ the
+skew matrix of the centre of mass. The upper-left block is the parallel-axis theorem: the inertia about the
+origin. In a frame at the centre of mass ($r_c = 0$), $N = \mathrm{diag}(I_c, mI)$. $N$ is symmetric and
+positive definite, the kinetic energy is $\tfrac12 V^{\mathsf T}NV = \tfrac12 V\circ H$
+({lesson:power-reciprocity}), and the momentum $H$ changes frame the way a wrench does.
 
-It holds in the body frame, where $N$ is constant, and just as well in the fixed frame at any instant:
-there $N$ changes as the body turns, and its rate of change times $V$ is exactly $\{V, NV\}$. The
-**co-adjoint bracket** $\{V, P\}$ is the part of the change of momentum that the motion itself causes.
-It is zero for a translating body ($\omega = 0$), and it is why a spinning body needs a wrench even when
-its speed is constant.
+### The co-adjoint bracket
 
-**At the centre of mass** ($V = (\omega, v_c)$, $N = \mathrm{diag}(I_c, m I)$) the bracket splits into two
-familiar terms,
-$\{V, NV\} = (\omega\times I_c\,\omega,\ m\,\omega\times v_c)$: the **gyroscopic couple**
-$\omega\times I_c\omega$, zero only when $\omega$ lies along a principal axis of $I_c$, and the
-**centripetal force** $m\,\omega\times v_c$.
+A twist carried along by the motion $V$ changes at the rate $[V, X] = \mathrm{ad}_V X$
+({lesson:lines-brackets}). A momentum (or a wrench) carried along changes at the rate given by the transpose:
 
-**Example.** A box with sides $0.4\times0.2\times0.2$ m and $m = 3$ kg has
-$I_c = \mathrm{diag}(0.02, 0.05, 0.05)$ kg·m². With its centre at $c = (0, 0.5, 0)$, spinning at
-$\omega = (0, 0, 2)$ rad/s about the $z$-axis ($V = (0, 0, 2, 0, 0, 0)$), it has
-$l = m\,\omega\times c = (-3, 0, 0)$ and $J = I_c\omega + c\times l = (0, 0, 1.6)$. The spin is steady
-($\dot V = 0$), so $W = \{V, P\} = (\omega\times J,\ \omega\times l) = (0, 0, 0, 0, -6, 0)$. That is a
-6 N force through the origin towards the axis: $m\omega^2 r$ with $r = 0.5$ m. Put the centre back on the axis
-and tilt the spin to $\omega = (2, 0, 2)$ instead. Now $I_c\omega = (0.04, 0, 0.1)$ is no longer
-parallel to $\omega$, and the bearings must supply the gyroscopic couple
-$\omega\times I_c\omega = (0, -0.12, 0)$ N·m, which turns with the box.
+$$\{V, H\} = -\mathrm{ad}_V^{\mathsf T}\,H = (\omega\times H_\omega + v\times H_v,\ \omega\times H_v).$$
 
-**In the scene** a grey box turns steadily about a fixed axis (blue line, $\dot V = 0$ in the fixed
-frame), so the wrench drawn is exactly what the bearings must supply, $W = \{V, NV\}$: a force (red)
-through the centre of mass and a couple (purple). The arrows at the centre of mass are $\omega$ (thin
-red), the angular momentum $I_c\omega$ about the centre of mass (orange) and $l$ (green). Press *play*:
-with a tilted axis $I_c\omega$ leans away from $\omega$ and swings round with the box, and so does the
-couple. Set the tilt to 0° or 90° (a principal axis of the box) and the couple disappears; move the axis
-off the centre and the centripetal force appears. The readout also computes the wrench in the body frame
-and carries it back, as a check.
+It is zero for a translating body ($\omega = 0$, $v\times H_v = v\times mv = 0$): only turning moves a momentum.
+
+### The equation of motion
+
+The total wrench on the body is the rate of change of its momentum:
+
+$$F = N\dot V + \{V, NV\} .$$
+
+It holds in the body frame, where $N$ is constant, and just as well in the fixed frame at any instant: there
+$N$ changes as the body turns, and its rate of change times $V$ is exactly $\{V, NV\}$. The bracket is the part
+of the change of momentum that the motion itself causes, and it is why a spinning body needs a wrench even
+when its speed is constant.
+
+### At the centre of mass
+
+With $V = (\omega, v_c)$ and $N = \mathrm{diag}(I_c, mI)$ the bracket splits into two familiar terms,
+
+$$\{V, NV\} = (\omega\times I_c\,\omega,\ m\,\omega\times v_c):$$
+
+the **gyroscopic couple** $\omega\times I_c\omega$, zero only when $\omega$ lies along a principal axis of $I_c$,
+and the **centripetal force** $m\,\omega\times v_c$.
+
+### Example
+
+A box of $0.4\times0.2\times0.2$ m and $m = 3$ kg has $I_c = \mathrm{diag}(0.02, 0.05, 0.05)$ kg·m². With its
+centre at $r_c = (0, 0.5, 0)$, spinning at $\omega = (0, 0, 2)$ rad/s about the $z$ axis, $V = (0, 0, 2, 0, 0, 0)$:
+$H_v = m\,\omega\times r_c = (-3, 0, 0)$ and $H_\omega = I_c\omega + r_c\times H_v = (0, 0, 1.6)$. The spin is steady
+($\dot V = 0$), so
+
+$$F = \{V, H\} = (\omega\times H_\omega,\ \omega\times H_v) = (0, 0, 0,\ 0, -6, 0),$$
+
+a 6 N force through the origin towards the axis: $m\omega^2 r$ with $r = 0.5$ m. Put the centre back on the
+axis and tilt the spin to $\omega = (2, 0, 2)$ instead: now $I_c\omega = (0.04, 0, 0.1)$ is no longer parallel to
+$\omega$, and the bearings must supply the gyroscopic couple $\omega\times I_c\omega = (0, -0.12, 0)$ N·m, which
+turns with the box.
+
+### In the scene
+
+A grey box turns steadily about a fixed axis (the blue line, $\dot V = 0$ in the fixed frame), so the wrench
+drawn is exactly what the bearings must supply, $F = \{V, NV\}$: a force (red) through the centre of mass and
+a couple (purple). The arrows at the centre of mass are $\omega$ (thin red), the angular momentum $I_c\omega$
+about the centre of mass (orange) and $H_v$ (green). Tick *play*: with a tilted axis $I_c\omega$ leans away from
+$\omega$ and swings round with the box, and so does the couple. Set the tilt to 0° or 90° (a principal axis of
+the box) and the couple disappears; move the axis off the centre and the centripetal force appears. The
+readout also computes the wrench in the body frame and carries it back, as a check.
 """
 
     def build(self):
@@ -284,10 +307,10 @@ and carries it back, as a check.
             self.values,
             f"turned $\\varphi = {num(360 * self.t, 1)}°$ about the axis, $V = {vec(s['V'], 3)}$, $\\dot V = 0$  \n"
             f"$N = {mat(N, 3)}$  \n"
-            f"$P = NV = {vec(s['P'], 3)}$, kinetic energy $\\tfrac12 V\\circ P = {num(0.5 * s['V'] @ s['P'], 3)}$ J  \n"
-            f"$W = \\{{V, NV\\}} = {vec(s['W'], 3)}$  \n"
+            f"$H = NV = {vec(s['P'], 3)}$, kinetic energy $\\tfrac12 V\\circ H = {num(0.5 * s['V'] @ s['P'], 3)}$ J  \n"
+            f"$F = \\{{V, NV\\}} = {vec(s['W'], 3)}$  \n"
             f"at the centre of mass: gyroscopic couple $\\omega\\times I_c\\omega = {vec(W_c[:3], 3)}$ N·m, "
             f"centripetal force $m\\,\\omega\\times v_c = {vec(W_c[3:], 3)}$ N  \n"
-            f"from the body frame: $W_b = {vec(s['W_b'], 3)}$, carried to the fixed frame it differs by "
+            f"from the body frame: $F_b = {vec(s['W_b'], 3)}$, carried to the fixed frame it differs by "
             f"${num(gap, 6)}$",
         )

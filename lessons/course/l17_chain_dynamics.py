@@ -37,7 +37,7 @@ def _arm_params(rng) -> dict:
 
 def _given(p) -> str:
     return (
-        f"A planar 3R arm of three uniform rods, each of length $L = {num(p['L'])}$ m and mass "
+        f"A planar 3R arm of three uniform rods, each of length $\\ell = {num(p['L'])}$ m and mass "
         f"$m = {num(p['m'])}$ kg, joints about $z$, stands at $\\theta = ({', '.join(num(a) for a in p['theta'])})°$ "
         f"(all three zero: stretched along $+x$). Gravity is $9.81$ m/s² along $-y$."
     )
@@ -47,16 +47,37 @@ def _rad(p) -> np.ndarray:
     return np.radians(p["theta"])
 
 
+def _points(p) -> tuple[np.ndarray, np.ndarray]:
+    """(joints (3, 2), rod centres (3, 2)) in the plane, from screwcore's frames."""
+    joints = ROBOT.frames(_rad(p))[:3, :2, 3] * p["L"]  # ROBOT has ℓ = 1; the arm scales with ℓ
+    centres = _arm(p).frames(_rad(p))[:3, :2, 3]
+    return joints, centres
+
+
+def _mass_terms(p, i: int, j: int) -> list[tuple[int, np.ndarray, np.ndarray, float]]:
+    """(k, r_ik, r_jk, m r_ik·r_jk + mℓ²/12) for the rods k ≥ max(i, j) (0-based)."""
+    joints, centres = _points(p)
+    m, L = p["m"], p["L"]
+    out = []
+    for k in range(max(i, j), 3):
+        r_ik, r_jk = centres[k] - joints[i], centres[k] - joints[j]
+        out.append((k, r_ik, r_jk, m * float(r_ik @ r_jk) + m * L * L / 12))
+    return out
+
+
 class GravityTorque(Exercise):
     key = "gravity-torque"
     title = "Holding the arm still"
     labels = (r"\tau_1", r"\tau_2", r"\tau_3")
 
     def params(self, rng):
-        return _arm_params(rng)
+        while True:
+            p = _arm_params(rng)
+            if np.any(np.round(self.answer(p), 9)):  # an arm standing straight up needs no torque
+                return p
 
     def prompt(self, p):
-        return _given(p) + r" Which joint torques $g(\theta)$ hold it at rest?"
+        return _given(p) + r" Which joint torques $\tau_g(\theta)$ hold it at rest?"
 
     def answer(self, p):
         return sc.gravity_forces(_arm(p), _rad(p), GRAVITY)
@@ -69,11 +90,15 @@ class GravityTorque(Exercise):
         )
 
     def solution(self, p):
-        xc = _arm(p).frames(_rad(p))[:3, 0, 3]  # the rods' centres
-        xj = ROBOT.frames(_rad(p))[:3, 0, 3] * p["L"]  # the joints (ROBOT has L = 1; the arm scales with L)
+        joints, centres = _points(p)
+        xj, xc = joints[:, 0], centres[:, 0]
+        w = p["m"] * G
+        rows = "; ".join(
+            f"$\\tau_{j + 1} = {num(w, 4)}\\,({' + '.join(num(xc[k] - xj[j]) for k in range(j, 3))})$" for j in range(3)
+        )
         return (
-            f"Rod centres at $x = {vec(xc)}$ m, joints at $x = {vec(xj)}$ m; "
-            f"$\\tau_j = {num(p['m'] * G, 4)}\\sum_{{k\\ge j}} (x_{{c_k}} - x_j) = {vec(self.answer(p))}$ N·m."
+            f"Rod centres at $x = {vec(xc)}$ m, joints at $x = {vec(xj)}$ m, weight $mg = {num(w, 4)}$ N: {rows}. "
+            f"So $\\tau_g(\\theta) = {vec(self.answer(p))}$ N·m."
         )
 
 
@@ -87,22 +112,33 @@ class MassMatrixEntry(Exercise):
         return p
 
     def prompt(self, p):
-        return _given(p) + f" Find the entry $M_{{{p['i'] + 1}{p['j'] + 1}}}(\\theta)$ of its mass matrix (kg·m²)."
+        return _given(p) + f" Find the entry $D_{{{p['i'] + 1}{p['j'] + 1}}}(\\theta)$ of its mass matrix (kg·m²)."
 
     def answer(self, p):
         return sc.mass_matrix(_arm(p), _rad(p))[p["i"], p["j"]]
 
     def hint(self, p):
         return (
-            r"The kinetic energy of rod $k$ is $\tfrac12 m |v_{c_k}|^2 + \tfrac12 \tfrac{mL^2}{12}\dot\phi_k^2$ with "
-            r"$v_{c_k} = \sum_{i\le k} \dot\theta_i\, \hat z\times r_{ik}$, $r_{ik}$ the vector from joint $i$ to "
-            r"the centre of rod $k$, and $\dot\phi_k = \sum_{i\le k}\dot\theta_i$. So "
-            r"$M_{ij} = \sum_{k\ge\max(i,j)} \big(m\, r_{ik}\cdot r_{jk} + \tfrac{mL^2}{12}\big)$."
+            r"The kinetic energy of rod $k$ is $\tfrac12 m |v_{c_k}|^2 + \tfrac12 \tfrac{m\ell^2}{12}\dot\phi_k^2$ "
+            r"with $v_{c_k} = \sum_{i\le k} \dot\theta_i\, \hat z\times r_{ik}$, $r_{ik}$ the vector from joint $i$ "
+            r"to the centre of rod $k$, and $\dot\phi_k = \sum_{i\le k}\dot\theta_i$. So "
+            r"$D_{ij} = \sum_{k\ge\max(i,j)} \big(m\, r_{ik}\cdot r_{jk} + \tfrac{m\ell^2}{12}\big)$."
         )
 
     def solution(self, p):
-        M = sc.mass_matrix(_arm(p), _rad(p))
-        return f"$M(\\theta) = {mat(M)}$, so $M_{{{p['i'] + 1}{p['j'] + 1}}} = {num(self.answer(p))}$ kg·m²."
+        i, j = p["i"], p["j"]
+        terms = _mass_terms(p, i, j)
+        parts = "; ".join(
+            f"rod {k + 1}: $r_{{{i + 1}{k + 1}}} = {vec(a)}$"
+            + ("" if i == j else f", $r_{{{j + 1}{k + 1}}} = {vec(b)}$")
+            + f", $m\\,r\\cdot r + m\\ell^2/12 = {num(p['m'])}\\cdot{num(a @ b)} + {num(p['m'] * p['L'] ** 2 / 12)} "
+            f"= {num(t)}$"
+            for k, a, b, t in terms
+        )
+        return (
+            f"Rods $k \\ge {max(i, j) + 1}$ count. {parts}. Adding them: "
+            f"$D_{{{i + 1}{j + 1}}} = {num(self.answer(p))}$ kg·m²."
+        )
 
 
 class KineticEnergy(Exercise):
@@ -117,7 +153,7 @@ class KineticEnergy(Exercise):
     def prompt(self, p):
         return _given(p) + (
             f" Its joints turn at $\\dot\\theta = {vec(p['dtheta'])}$ rad/s. What is its kinetic energy "
-            r"$K = \tfrac12\dot\theta^{\mathsf T} M(\theta)\,\dot\theta$ (J)?"
+            r"$K = \tfrac12\dot\theta^{\mathsf T} D(\theta)\,\dot\theta$ (J)?"
         )
 
     def answer(self, p):
@@ -125,14 +161,18 @@ class KineticEnergy(Exercise):
 
     def hint(self, p):
         return (
-            r"Build $M(\theta)$ from $M_{ij} = \sum_{k\ge\max(i,j)} (m\,r_{ik}\cdot r_{jk} + mL^2/12)$, or add up "
-            r"the rods' energies $\tfrac12 m|v_{c_k}|^2 + \tfrac12\tfrac{mL^2}{12}\dot\phi_k^2$ directly."
+            r"Build $D(\theta)$ from $D_{ij} = \sum_{k\ge\max(i,j)} (m\,r_{ik}\cdot r_{jk} + m\ell^2/12)$, or add up "
+            r"the rods' energies $\tfrac12 m|v_{c_k}|^2 + \tfrac12\tfrac{m\ell^2}{12}\dot\phi_k^2$ directly."
         )
 
     def solution(self, p):
-        M = sc.mass_matrix(_arm(p), _rad(p))
-        K = num(self.answer(p))
-        return f"$M(\\theta) = {mat(M)}$ and $K = \\tfrac12\\dot\\theta^{{\\mathsf T}}M\\dot\\theta = {K}$ J."
+        D = sc.mass_matrix(_arm(p), _rad(p))
+        Dq = D @ p["dtheta"]
+        return (
+            f"$D(\\theta) = {mat(D)}$ (each entry as in the previous exercise), $D\\dot\\theta = {vec(Dq)}$, and "
+            f"$K = \\tfrac12\\dot\\theta\\cdot D\\dot\\theta = \\tfrac12\\cdot{num(p['dtheta'] @ Dq)} = "
+            f"{num(self.answer(p))}$ J."
+        )
 
 
 class ChainDynamics(Lesson):
@@ -140,55 +180,76 @@ class ChainDynamics(Lesson):
     number = 17
     title = "Serial-chain dynamics: reactions drop out"
     summary = "τ_j = S_jᵀ Σ_{i≥j} (N_i ṡ_i + {s_i, N_i s_i}): a 3R arm falling under gravity, with its energy."
+    needs = ("jacobian", "lines-brackets", "power-reciprocity", "rigid-body-dynamics")
     exercises = (GravityTorque(), MassMatrixEntry(), KineticEnergy())
     duration = T_END
     camera = ((0.8, -6.5, 2.6), (0.0, 0.0, PIVOT - 1.0))
     text = r"""
-Each link of a serial chain is a rigid body, so lesson 14 applies to it. Link $i$ moves with the
-fixed-frame twist $s_i = \sum_{k\le i} S_k(\theta)\,\dot\theta_k$, where $S_k(\theta)$ is joint $k$'s screw at
-the current pose (column $k$ of the space Jacobian), and has the fixed-frame inertia $N_i$ at that pose.
-The net wrench on it is $N_i\dot s_i + \{s_i, N_i s_i\}$.
+Each link of a serial chain is a rigid body, so {lesson:rigid-body-dynamics} applies to every one of them. The
+joints push the links about with unknown reactions; reciprocity removes them all at once and leaves one
+equation per joint.
 
-That net wrench comes from joint $i$ (pushing from link $i-1$), joint $i+1$ (pushing back from link
-$i+1$) and gravity. Add up the equations of links $j, j+1, \dots, n$: the wrenches between
-those links cancel in pairs, and what is left is the wrench that joint $j$ passes outwards,
-$F_j = \sum_{i\ge j} \big(N_i\dot s_i + \{s_i, N_i s_i\}\big)$. Gravity is folded in by letting the base
-accelerate upwards, i.e. adding $(0, -g)$ to every $\dot s_i$.
+### Each link is a rigid body
 
-$F_j$ is unknown: besides the motor torque it contains the bearing's **reaction**, which can push and
-twist in every direction the joint does not move. A frictionless joint's reaction does no work on the one
-motion the joint allows, so it is reciprocal to the joint screw: $S_j^{\mathsf T} R_j = 0$. Taking the
-reciprocal product with $S_j$ removes every reaction at once:
+Link $i$ moves with the fixed-frame twist
 
-$$\tau_j = S_j(\theta)^{\mathsf T} \sum_{i\ge j} \big(N_i\dot s_i + \{s_i, N_i s_i\}\big), \qquad j = 1, \dots, n,$$
+$$s_i = \sum_{k\le i} S_k(\theta)\,\dot\theta_k ,$$
 
-with $\dot s_i = \sum_{k\le i}\big(S_k\ddot\theta_k + [s_{k-1}, S_k]\,\dot\theta_k\big)$ (plus $(0, -g)$).
+where $S_k(\theta)$ is joint $k$'s screw at the current pose (column $k$ of the space Jacobian, {lesson:jacobian}),
+and has the fixed-frame inertia $N_i$ at that pose. The net wrench on it is $N_i\dot s_i + \{s_i, N_i s_i\}$. The
+rate $\dot s_i$ has a part from the joints' accelerations and a part from the motion of the joint screws
+themselves, each carried along by the links before it ({lesson:lines-brackets}):
+$\dot s_i = \sum_{k\le i}\big(S_k\ddot\theta_k + [s_{k-1}, S_k]\,\dot\theta_k\big)$.
+
+### The reactions drop out
+
+The net wrench on link $i$ comes from joint $i$ (pushing from link $i - 1$), joint $i + 1$ (pushing back from
+link $i + 1$) and gravity. Add up the equations of links $j, j + 1, \dots, n$: the wrenches between those links
+cancel in pairs, and what is left is the wrench joint $j$ passes outwards,
+$F_j = \sum_{i\ge j}\big(N_i\dot s_i + \{s_i, N_i s_i\}\big)$. Gravity is folded in by letting the base accelerate
+upwards, that is by adding $(0, -g)$ to every $\dot s_i$. $F_j$ holds the motor's torque and the bearing's
+**reaction**, which pushes and twists in every direction the joint does not move. A frictionless joint's
+reaction does no work on the one motion the joint allows: it is reciprocal to the joint screw
+({lesson:power-reciprocity}), and the reciprocal product with $S_j$ removes every reaction at once:
+
+$$\tau_j = S_j(\theta)^{\mathsf T} \sum_{i\ge j} \big(N_i\dot s_i + \{s_i, N_i s_i\}\big), \qquad j = 1, \dots, n .$$
+
+### The equation of motion
+
 This is linear in $\ddot\theta$:
 
-$$\tau = M(\theta)\,\ddot\theta + c(\theta, \dot\theta) + g(\theta).$$
+$$\tau = D(\theta)\,\ddot\theta + \tau_c(\theta, \dot\theta) + \tau_g(\theta).$$
 
-$M(\theta)$ is the **mass matrix**: its column $j$ is $\tau$ for $\ddot\theta = e_j$ with no velocity and no gravity.
-It is symmetric and positive definite, and the kinetic energy is $K = \tfrac12\dot\theta^{\mathsf T} M\dot\theta$.
-$c$ collects the velocity products (the brackets and the $[s_{k-1}, S_k]$ terms), and
-$g(\theta) = \partial U/\partial\theta$ is the torque that holds the chain still. Forward dynamics solves
-$M\ddot\theta = \tau - c - g$, and a simulation integrates it. screwcore's `inverse_dynamics` runs
-the same equations recursively in the link frames, and `link_wrenches` gives the terms above link by link.
+$D(\theta)$ is the **mass matrix**: its column $j$ is $\tau$ for $\ddot\theta = e_j$ with no velocity and no
+gravity. It is symmetric and positive definite, and the kinetic energy is $K = \tfrac12\dot\theta^{\mathsf
+T}D\dot\theta$.
+$\tau_c$ collects the velocity products (the brackets), and $\tau_g(\theta) = \partial U/\partial\theta$ is the
+torque that holds the chain still against gravity. Forward dynamics solves $D\ddot\theta = \tau - \tau_c - \tau_g$,
+and a simulation integrates it. screwcore's `link_wrenches` gives the terms above link by link, and
+`inverse_dynamics` computes $\tau$ recursively.
 
-**Example.** The arm in the scene has three uniform rods ($L = 1$ m, $m = 1$ kg, $I_c = mL^2/12$ about the middle).
-Stretched horizontally ($\theta = 0$), joint 3 holds one rod by its end: $g_3 = mg\,L/2 = 4.905$ N·m.
-Joint 2 holds rods 2 and 3, whose centres are $0.5$ and $1.5$ m out: $g_2 = mg(0.5 + 1.5) = 19.62$ N·m. Joint 1 has
-$g_1 = mg(0.5 + 1.5 + 2.5) = 44.145$ N·m. The mass matrix follows from
-$M_{ij} = \sum_{k\ge\max(i,j)} (m\,r_{ik}\cdot r_{jk} + mL^2/12)$, with $r_{ik}$ from joint $i$ to the centre of
-rod $k$. For example $M_{33} = mL^2/4 + mL^2/12 = 1/3$ and $M_{11} = 0.25 + 2.25 + 6.25 + 3/12 = 9$ kg·m².
+### Example
 
-**In the scene** the arm is let go at rest, with no motor torque ($\tau = -b\dot\theta$, a damper only),
-and falls. Press *play*: each step integrates $M\ddot\theta = \tau - c - g$ (Runge–Kutta) as the motion plays,
-and the plot adds kinetic, potential and total energy. Without damping the total stays constant up to
-the integration error: pick a coarser time step and watch it drift. Raise the damping and the total
-falls. Changing the start pose, the damping or the step restarts the fall. The red force and purple
-couple are the wrench $F_j$ that the chosen joint passes outwards.
-In free fall its couple about the joint is $\tau_j = 0$, so the force's line passes through the joint:
-what is left is a pure reaction, reciprocal to $S_j$. With damping a couple $\tau_j = -b\dot\theta_j$ appears.
+The arm of the scene has three uniform rods ($\ell = 1$ m, $m = 1$ kg, $I_c = m\ell^2/12$ about the middle).
+Stretched horizontally ($\theta = 0$), joint 3 holds one rod by its end, joint 2 two rods whose centres are 0.5
+and 1.5 m out, joint 1 all three:
+
+$$\tau_g = mg\,(0.5 + 1.5 + 2.5,\ 0.5 + 1.5,\ 0.5) = (44.145,\ 19.62,\ 4.905) \text{ N·m}.$$
+
+The mass matrix follows from $D_{ij} = \sum_{k\ge\max(i,j)} (m\,r_{ik}\cdot r_{jk} + m\ell^2/12)$, with $r_{ik}$ the
+vector from joint $i$ to the centre of rod $k$: for example $D_{33} = m\ell^2/4 + m\ell^2/12 = 1/3$ and
+$D_{11} = 0.25 + 2.25 + 6.25 + 3/12 = 9$ kg·m².
+
+### In the scene
+
+The arm is let go at rest with no motor torque ($\tau = -\beta\dot\theta$, a damper only) and falls. Tick *play*:
+each step integrates $D\ddot\theta = \tau - \tau_c - \tau_g$ (Runge–Kutta) as the motion plays, and the plot adds
+kinetic, potential and total energy. Without damping the total stays constant up to the integration error:
+pick a coarser time step and watch it drift. Raise the damping and the total falls. Changing the start pose, the
+damping or the step restarts the fall. The red force and purple couple are the wrench $F_j$ that the chosen joint
+passes outwards. In free fall its couple about the joint is $\tau_j = 0$, so the force's line passes through the
+joint: what is left is a pure reaction, reciprocal to $S_j$. With damping a couple $\tau_j = -\beta\dot\theta_j$
+appears.
 """
 
     def build(self):
@@ -196,7 +257,7 @@ what is left is a pure reaction, reciprocal to $S_j$. With damping a couple $\ta
             self.slider(f"start θ{i + 1} (°)", -180.0, 180.0, 5.0, v, hint="the pose the arm is let go from")
             for i, v in enumerate((10.0, 40.0, -30.0))
         ]
-        self.damping = self.slider("joint damping b (N·m·s/rad)", 0.0, 2.0, 0.1, 0.0, hint="τ = -b θ̇ at each joint")
+        self.damping = self.slider("joint damping β (N·m·s/rad)", 0.0, 2.0, 0.1, 0.0, hint="τ = -β θ̇ at each joint")
         self.step = self.dropdown("time step", tuple(STEPS), "0.01 s", hint="Runge–Kutta step: coarser drifts more")
         self.joint = self.dropdown("wrench through joint", ("joint 1", "joint 2", "joint 3", "none"), "joint 2")
         self.plot = self.gui.add_uplot(
@@ -291,11 +352,12 @@ what is left is a pure reaction, reciprocal to $S_j$. With damping a couple $\ta
         self.plot.data = (np.arange(0, n, every) * self.dt, e[:, 0].copy(), e[:, 1].copy(), e.sum(axis=1))
         self.show(
             self.values,
-            f"$t = {num(k * self.dt, 2)}$ s (step {num(self.dt, 2)} s, damping $b = {num(self.damping.value, 1)}$)  \n"
+            f"$t = {num(k * self.dt, 2)}$ s (step {num(self.dt, 2)} s, damping $\\beta = "
+            f"{num(self.damping.value, 1)}$)  \n"
             f"$\\theta = {vec(np.degrees(q), 1)}$°, $\\dot\\theta = {vec(dq, 2)}$ rad/s, "
             f"$\\ddot\\theta = {vec(ddq, 2)}$ rad/s²  \n"
-            f"$M(\\theta) = {mat(sc.mass_matrix(CHAIN, q), 3)}$, "
-            f"$g(\\theta) = {vec(sc.gravity_forces(CHAIN, q, GRAVITY), 2)}$ N·m  \n"
+            f"$D(\\theta) = {mat(sc.mass_matrix(CHAIN, q), 3)}$, "
+            f"$\\tau_g(\\theta) = {vec(sc.gravity_forces(CHAIN, q, GRAVITY), 2)}$ N·m  \n"
             f"kinetic ${num(K, 3)}$ J, potential ${num(U, 3)}$ J, total ${num(K + U, 3)}$ J "
             f"(change since release ${num(K + U - E0, 4)}$ J)  \n" + line,
         )
