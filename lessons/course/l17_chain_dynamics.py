@@ -54,6 +54,11 @@ def _points(p) -> tuple[np.ndarray, np.ndarray]:
     return joints, centres
 
 
+def _signed(x: float) -> str:
+    """A number for a product: (-0.25) in brackets when negative."""
+    return f"({num(x)})" if x < 0 else num(x)
+
+
 def _mass_terms(p, i: int, j: int) -> list[tuple[int, np.ndarray, np.ndarray, float]]:
     """(k, r_ik, r_jk, m r_ik·r_jk + mℓ²/12) for the rods k ≥ max(i, j) (0-based)."""
     joints, centres = _points(p)
@@ -131,7 +136,7 @@ class MassMatrixEntry(Exercise):
         parts = "; ".join(
             f"rod {k + 1}: $r_{{{i + 1}{k + 1}}} = {vec(a)}$"
             + ("" if i == j else f", $r_{{{j + 1}{k + 1}}} = {vec(b)}$")
-            + f", $m\\,r\\cdot r + m\\ell^2/12 = {num(p['m'])}\\cdot{num(a @ b)} + {num(p['m'] * p['L'] ** 2 / 12)} "
+            + f", $m\\,r\\cdot r + m\\ell^2/12 = {num(p['m'])}\\cdot{_signed(a @ b)} + {num(p['m'] * p['L'] ** 2 / 12)} "
             f"= {num(t)}$"
             for k, a, b, t in terms
         )
