@@ -136,8 +136,8 @@ class MassMatrixEntry(Exercise):
         parts = "; ".join(
             f"rod {k + 1}: $r_{{{i + 1}{k + 1}}} = {vec(a)}$"
             + ("" if i == j else f", $r_{{{j + 1}{k + 1}}} = {vec(b)}$")
-            + f", $m\\,r\\cdot r + m\\ell^2/12 = {num(p['m'])}\\cdot{_signed(a @ b)} + {num(p['m'] * p['L'] ** 2 / 12)} "
-            f"= {num(t)}$"
+            + f", $m\\,r\\cdot r + m\\ell^2/12 = {num(p['m'])}\\cdot{_signed(a @ b)} + "
+            f"{num(p['m'] * p['L'] ** 2 / 12)} = {num(t)}$"
             for k, a, b, t in terms
         )
         return (
