@@ -157,6 +157,7 @@ def test_lesson_builds_and_every_control_changes_the_scene(cls, server):
             assert len(seen) > 1, f"control {control.label!r} changes nothing in the scene or readouts"
         assert not errors, errors
         if cls.duration > 0:
+            lesson.set_time(0.0)  # (a step button may have moved the time)
             d0 = _scene_digest(server.scene, root, lesson)
             lesson.set_time(0.5)
             assert _scene_digest(server.scene, root, lesson) != d0, "the animation does not move anything"

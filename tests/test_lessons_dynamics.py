@@ -52,7 +52,7 @@ def test_wrench_in_a_centre_of_mass_frame_is_euler_plus_newton():
         np.testing.assert_allclose(ex.answer(p), want, atol=1e-12)
 
 
-def test_lesson_14_example_numbers():
+def test_lesson_16_example_numbers():
     I = l16.box_inertia(3.0, (0.4, 0.2, 0.2))
     np.testing.assert_allclose(np.diag(I), [0.02, 0.05, 0.05], atol=1e-12)
     w = np.array([2.0, 0.0, 2.0])
@@ -107,14 +107,14 @@ def test_kinetic_energy_from_centre_velocities_by_finite_differences():
         assert ex.answer(p) == pytest.approx(0.5 * dth @ _mass_matrix(p) @ dth, rel=1e-9, abs=1e-9)
 
 
-def test_lesson_15_example_numbers():
+def test_lesson_17_example_numbers():
     p = {"L": 1.0, "m": 1.0, "theta": np.zeros(3)}
     np.testing.assert_allclose(l17.GravityTorque().answer(p), [44.145, 19.62, 4.905], atol=1e-9)
     M = _mass_matrix(p)
     assert M[2, 2] == pytest.approx(1 / 3) and M[0, 0] == pytest.approx(9.0)
 
 
-def test_scene_14_wrench_is_the_rate_of_the_fixed_frame_momentum(server):
+def test_scene_16_wrench_is_the_rate_of_the_fixed_frame_momentum(server):
     lesson = l16.RigidBodyDynamics(server.scene, server.gui, root="/t14")
     try:
         lesson.tilt.value, lesson.offset.value = 35.0, 0.25
@@ -133,7 +133,7 @@ def test_scene_14_wrench_is_the_rate_of_the_fixed_frame_momentum(server):
         lesson.close()
 
 
-def test_scene_15_energy_is_kept_without_damping_and_lost_with_it(server):
+def test_scene_17_energy_is_kept_without_damping_and_lost_with_it(server):
     lesson = l17.ChainDynamics(server.scene, server.gui, root="/t15")
     try:
         lesson.set_time(1.5 / l17.T_END)

@@ -200,3 +200,119 @@ def test_the_arm_follows_a_dragged_target_from_where_it_stands(server):
         np.testing.assert_allclose(m["robot"].fk(lesson.current())[:3, 3], [1.0, 1.5, 0.0], atol=1e-8)
     finally:
         lesson.close()
+
+
+# -- lesson 18: Newton–Euler, step by step ---------------------------------------------------------------------
+
+from screwlab.lessons.course import l18_newton_euler as l18  # noqa: E402
+
+
+def _rod_points(theta, L=1.0):
+    """Joints (3, 2) and rod centres (3, 2) of the planar arm of uniform rods, by trigonometry."""
+    phi = np.cumsum(theta)
+    u = np.stack([np.cos(phi), np.sin(phi)], axis=1)
+    joints = np.concatenate([np.zeros((1, 2)), np.cumsum(L * u, axis=0)[:2]])
+    return joints, joints + 0.5 * L * u
+
+
+def _lagrangian(theta, dtheta, m, g, L=1.0):
+    """K − U of three uniform rods (y up): centre velocities by differentiating the trigonometry by hand."""
+    phi, dphi = np.cumsum(theta), np.cumsum(dtheta)
+    du = dphi[:, None] * np.stack([-np.sin(phi), np.cos(phi)], axis=1)  # d/dt of (cos φ_i, sin φ_i)
+    v = np.cumsum(L * du, axis=0) - 0.5 * L * du  # centre k: Σ_{i<k} L u_i + ½ L u_k
+    K = 0.5 * m * (v * v).sum() + 0.5 * m * L * L / 12 * (dphi * dphi).sum()
+    U = m * g * _rod_points(theta, L)[1][:, 1].sum()
+    return K - U
+
+
+def _euler_lagrange(theta, dtheta, ddtheta, m, g):
+    """τ = d/dt ∂L/∂θ̇ − ∂L/∂θ by central differences (the time derivative along θ̈ and θ̇)."""
+    e = 1e-5
+
+    def dL_ddot(th, dth):
+        out = np.zeros(3)
+        for i in range(3):
+            d = np.zeros(3)
+            d[i] = e
+            out[i] = (_lagrangian(th, dth + d, m, g) - _lagrangian(th, dth - d, m, g)) / (2 * e)
+        return out
+
+    dt = 1e-4
+    ddt = (
+        dL_ddot(theta + dt * dtheta, dtheta + dt * ddtheta) - dL_ddot(theta - dt * dtheta, dtheta - dt * ddtheta)
+    ) / (2 * dt)
+    dth = np.zeros(3)
+    for i in range(3):
+        d = np.zeros(3)
+        d[i] = e
+        dth[i] = (_lagrangian(theta + d, dtheta, m, g) - _lagrangian(theta - d, dtheta, m, g)) / (2 * e)
+    return ddt - dth
+
+
+def test_the_passes_give_the_torques_of_euler_lagrange():
+    rng = np.random.default_rng(18)
+    for _ in range(6):
+        th, dth, ddth = rng.uniform(-2, 2, 3), rng.uniform(-2, 2, 3), rng.uniform(-2, 2, 3)
+        m = float(rng.choice([1.0, 2.0]))
+        P = l18.passes(l18.sc.planar_3r_chain(1.0, m), th, dth, ddth, (0.0, -9.81, 0.0))
+        np.testing.assert_allclose(P.torques, _euler_lagrange(th, dth, ddth, m, 9.81), atol=2e-4)
+
+
+@pytest.mark.parametrize("make", ["planar_3r_chain", "ur5_chain"])
+def test_the_passes_agree_with_inverse_dynamics_and_the_reciprocity_sum(make):
+    chain = getattr(l18.sc, make)()
+    rng = np.random.default_rng(5)
+    n = chain.dof
+    for _ in range(10):
+        th, dth, ddth, g = rng.uniform(-2, 2, n), rng.uniform(-2, 2, n), rng.uniform(-2, 2, n), rng.normal(size=3)
+        P = l18.passes(chain, th, dth, ddth, g)
+        np.testing.assert_allclose(P.torques, l18.sc.inverse_dynamics(chain, th, dth, ddth, g), atol=1e-9)
+        W = l18.sc.link_wrenches(chain, th, dth, ddth, g)
+        np.testing.assert_allclose(P.transmitted, W.transmitted, atol=1e-9)
+        # unrolled, the backward pass is the sum over the links beyond each joint
+        np.testing.assert_allclose(P.transmitted[0], P.link_wrenches.sum(axis=0), atol=1e-9)
+
+
+def test_the_forward_term_is_the_rate_of_link_2s_twist():
+    """s₂ by hand: link 2 turns at θ̇₁ + θ̇₂ about joint 2, which moves with θ̇₁ ẑ × q₂; ṡ₂ by central
+    differences in time along θ(t) = θ + θ̇t + ½θ̈t²."""
+    ex = l18.ForwardTerm()
+
+    def s2(th, dth):
+        q2 = np.append(_rod_points(th)[0][1], 0.0)
+        w = (dth[0] + dth[1]) * np.array([0.0, 0.0, 1.0])
+        u = np.cross([0.0, 0.0, dth[0]], q2)  # the velocity of joint 2
+        return np.concatenate([w, u - np.cross(w, q2)])  # v: the velocity of the body point at the origin
+
+    h = 1e-6
+    for p in _draws(ex):
+        th, dth, ddth = p["theta"], p["dtheta"], p["ddtheta"]
+        plus = s2(th + h * dth + 0.5 * h * h * ddth, dth + h * ddth)
+        minus = s2(th - h * dth + 0.5 * h * h * ddth, dth - h * ddth)
+        np.testing.assert_allclose(ex.answer(p), (plus - minus) / (2 * h), atol=1e-6)
+
+
+def test_the_backward_term_is_the_weight_of_rods_2_and_3():
+    ex = l18.BackwardTerm()
+    for p in _draws(ex):
+        _, centres = _rod_points(p["theta"])
+        w = p["m"] * l18.HAND_G
+        want = [0.0, 0.0, w * (centres[1, 0] + centres[2, 0]), 0.0, 2 * w, 0.0]
+        np.testing.assert_allclose(ex.answer(p), want, atol=1e-9)
+
+
+def test_stepping_reveals_the_forward_then_the_backward_pass(server):
+    lesson = l18.NewtonEuler(server.scene, server.gui, root="/test/l18-steps")
+    try:
+        m = lesson.models["planar 3R"]
+        seen = []
+        for _ in range(lesson.steps()):
+            lesson.step_button.value = True  # a click
+            seen.append(([v.visible for v in m["twists"]], [v.visible for v in m["wrenches"]]))
+        assert seen[0] == ([True, False, False], [False] * 3)
+        assert seen[2] == ([True] * 3, [False] * 3)
+        assert seen[3] == ([True] * 3, [False, False, True])
+        assert seen[-1] == ([True] * 3, [True] * 3)
+        assert "inverse" in lesson.values.content  # the comparison at the end
+    finally:
+        lesson.close()
