@@ -316,3 +316,63 @@ def test_stepping_reveals_the_forward_then_the_backward_pass(server):
         assert "inverse" in lesson.values.content  # the comparison at the end
     finally:
         lesson.close()
+
+
+# -- lesson 21: closed chains ----------------------------------------------------------------------------------
+
+from screwlab.lessons.course import l21_closed_chains as l21  # noqa: E402
+
+
+def _legs_by_hand(T):
+    return np.linalg.norm(l21.DESIGN.platform_points @ T[:3, :3].T + T[:3, 3] - l21.DESIGN.base_points, axis=1)
+
+
+def test_one_newton_step_lifts_the_level_platform_by_the_hand_formula():
+    ex = l21.StewartHeightStep()
+    d = l21.DESIGN.platform_points - l21.DESIGN.base_points
+    rho = np.linalg.norm(d[:, :2], axis=1)
+    np.testing.assert_allclose(rho, rho[0], atol=1e-12)  # every leg runs the same way sideways
+    for p in _draws(ex):
+        l0 = math.hypot(rho[0], p["z0"])
+        assert ex.answer(p) == pytest.approx(p["z0"] + (p["target"] - l0) * l0 / p["z0"], abs=1e-12)
+        T1 = l21.stewart_newton(np.full(6, p["target"]), l21.translation([0.0, 0.0, p["z0"]]))
+        np.testing.assert_allclose(T1[:3, :3], np.eye(3), atol=1e-12)  # by symmetry: a pure lift
+        np.testing.assert_allclose(T1[:2, 3], 0.0, atol=1e-12)
+
+
+def test_newton_on_the_leg_lengths_finds_the_true_pose():
+    for x, z, yaw in ((0.1, 1.2, 25.0), (-0.2, 0.8, -40.0), (0.0, 1.0, 0.0)):
+        T_true = l21.yaw_pose(yaw, (x, 0.0, z))
+        Ts = l21.stewart_iterates(_legs_by_hand(T_true), l21.yaw_pose(0.0, (0.0, 0.0, 1.0)))
+        np.testing.assert_allclose(Ts[-1], T_true, atol=1e-9)
+        errors = [np.abs(_legs_by_hand(T) - _legs_by_hand(T_true)).max() for T in Ts]
+        assert errors[-1] < 1e-12 and errors[3] <= errors[1] ** 1.5  # faster than linear
+
+
+def test_the_four_bar_rates_by_plane_kinematics():
+    """v_B = ω₁ ẑ × (B − A); v_C from the coupler (ω_c about B) and from the rocker (ω_r about D) must agree."""
+    ex = l21.FourBarRates()
+    z = np.array([0.0, 0.0, 1.0])
+    for p in _draws(ex):
+        A, B, C, D = p["points"]
+        vB = np.cross(z, B - A)
+        # vB + ω_c ẑ×(C − B) = ω_r ẑ×(C − D): two equations in (ω_c, ω_r)
+        M = np.stack([np.cross(z, C - B)[:2], -np.cross(z, C - D)[:2]], axis=1)
+        wc, wr = np.linalg.solve(M, -vB[:2])
+        np.testing.assert_allclose(ex.answer(p), [wc - 1.0, wr - wc, -wr], atol=1e-9)
+
+
+def test_the_loop_closes_with_the_links_at_their_lengths():
+    for deg in (-150.0, -60.0, 0.0, 45.0, 120.0, 179.0):
+        theta = l21.close_loop(math.radians(deg))
+        pts = l21.sc.screw_axis(l21.sc.jacobian_space(l21.LOOP, theta).T).point
+        A, B, C, D = pts
+        np.testing.assert_allclose(
+            [np.linalg.norm(B - A), np.linalg.norm(C - B), np.linalg.norm(D - C), np.linalg.norm(A - D)],
+            [l21.CRANK, l21.COUPLER, l21.ROCKER, l21.GROUND],
+            atol=1e-9,
+        )
+        assert math.atan2(B[1], B[0]) == pytest.approx(math.remainder(l21.HOME_CRANK + math.radians(deg), 2 * math.pi))
+        assert C[1] > 0  # the same (upper) assembly all the way round
+        rates = l21.loop_rates(theta)
+        np.testing.assert_allclose(l21.sc.jacobian_space(l21.LOOP, theta) @ rates, 0.0, atol=1e-9)
