@@ -52,17 +52,20 @@ class FingerWrenches(Exercise):
     labels = WRENCH
 
     def params(self, rng):
-        k = int(rng.integers(2, 4))
-        contacts = [_face_contact(rng) for _ in range(k)]
-        return {
-            "c": np.array([c for c, _ in contacts]),
-            "n": np.array([n for _, n in contacts]),
-            "alpha": rng.integers(1, 6, k).astype(float),
-        }
+        while True:
+            k = int(rng.integers(2, 4))
+            contacts = [_face_contact(rng) for _ in range(k)]
+            p = {
+                "c": np.array([c for c, _ in contacts]),
+                "n": np.array([n for _, n in contacts]),
+                "alpha": rng.integers(1, 6, k).astype(float),
+            }
+            if np.any(np.round(self.answer(p), 9)):  # fingers that balance exactly: the answer would be 0
+                return p
 
     def prompt(self, p):
         fingers = "; ".join(
-            f"at $c_{i + 1} = {vec(c)}$ with inward normal $n_{i + 1} = {vec(n)}$ pushing with "
+            f"at $p_{i + 1} = {vec(c)}$ with inward normal $n_{i + 1} = {vec(n)}$ pushing with "
             f"$\\alpha_{i + 1} = {num(a)}$ N"
             for i, (c, n, a) in enumerate(zip(p["c"], p["n"], p["alpha"], strict=True))
         )
@@ -76,13 +79,14 @@ class FingerWrenches(Exercise):
 
     def hint(self, p):
         return (
-            r"A frictionless finger can only push along the normal: its wrench is $\alpha_i(c_i\times n_i,\ n_i)$. "
-            r"Add them: $F = G\alpha$ with the grasp map $G = [\,W_1 \cdots W_k\,]$."
+            r"A frictionless finger can only push along the normal: its wrench is $\alpha_i(p_i\times n_i,\ n_i)$. "
+            r"Add them: $F = G\alpha$, the grasp map $G$ having the fingers' unit wrenches $(p_i\times n_i, n_i)$ as "
+            r"columns."
         )
 
     def solution(self, p):
         parts = ", ".join(
-            f"$\\alpha_{i + 1}(c_{i + 1}\\times n_{i + 1}, n_{i + 1}) = {vec(sc.wrench_from_force(a * n, c))}$"
+            f"$\\alpha_{i + 1}(p_{i + 1}\\times n_{i + 1}, n_{i + 1}) = {vec(sc.wrench_from_force(a * n, c))}$"
             for i, (c, n, a) in enumerate(zip(p["c"], p["n"], p["alpha"], strict=True))
         )
         return f"{parts}; the sum is $F = {vec(self.answer(p))}$."
@@ -105,7 +109,7 @@ class ConeEdge(Exercise):
 
     def prompt(self, p):
         return (
-            f"A finger with friction coefficient $\\mu = {num(p['mu'])}$ touches an object at $c = {vec(p['c'])}$, "
+            f"A finger with friction coefficient $\\mu = {num(p['mu'])}$ touches an object at $p = {vec(p['c'])}$, "
             f"where the inward normal is $n = {vec(p['n'])}$. It presses with normal force {num(p['fn'])} N and "
             f"drags sideways along $t = {vec(p['t'])}$ as hard as friction allows without slipping. "
             "Find the wrench it applies (moments about the origin)."
@@ -117,12 +121,12 @@ class ConeEdge(Exercise):
     def hint(self, p):
         return (
             r"On the edge of the cone the tangential part is $\mu$ times the normal part: "
-            r"$f = f_n(n + \mu t)$. The wrench is $(c\times f,\ f)$."
+            r"$f = f_n(n + \mu t)$. The wrench is $(p\times f,\ f)$."
         )
 
     def solution(self, p):
         f = self.force(p)
-        return f"$f = {vec(f)}$ N and $c\\times f = {vec(np.cross(p['c'], f))}$, so $F = {vec(self.answer(p))}$."
+        return f"$f = {vec(f)}$ N and $p\\times f = {vec(np.cross(p['c'], f))}$, so $F = {vec(self.answer(p))}$."
 
 
 class BalanceLoad(Exercise):
@@ -169,50 +173,74 @@ class Grasping(Lesson):
     number = 19
     title = "Grasping: contact wrenches and closure"
     summary = "Each finger applies wrenches from a cone; a grasp holds against everything when they span all wrenches."
+    needs = ("wrenches", "power-reciprocity", "screw-systems")
     exercises = (FingerWrenches(), ConeEdge(), BalanceLoad())
     camera = ((2.6, -3.2, 2.0), (0.0, 0.0, 0.0))
     grid = False  # the world grid would cut through the object
     text = r"""
-A finger touching an object at the point $c$ can only push, never pull. Let $n$ be the unit
-normal of the surface at $c$, pointing **into** the object. A force $f$ applied at $c$ gives
-the object the wrench $(c\times f,\ f)$ (moments about the object's origin). Which forces are
-possible depends on the contact:
+A hand holds an object by pushing on it. Each finger can give only some wrenches, those of a cone; a grasp
+holds against every load when the fingers' wrenches together reach every direction of wrench space.
 
-- **frictionless:** $f = \alpha\, n$ with $\alpha \ge 0$: one primitive wrench $(c\times n, n)$;
-- **point contact with friction** (Coulomb, coefficient $\mu$): any $f$ in the friction cone
-  $|f_t| \le \mu f_n$, where $f_n = f\cdot n$ and $f_t$ is the tangential rest. We replace
-  the round cone by a pyramid of $k$ edges $f_j = n + \mu(\cos\theta_j\, t_1 + \sin\theta_j\, t_2)$,
-  $\theta_j = 2\pi j/k$, and allow non-negative combinations of them;
+### A finger's wrench
+
+A finger touching the object at the point $p$ can only push, never pull. Let $n$ be the unit normal of the
+surface at $p$, pointing **into** the object. A force $f$ there gives the object the wrench
+
+$$F = (p\times f,\ f)$$
+
+({lesson:wrenches}; moments about the object's origin).
+
+### Contact models
+
+Which forces are possible depends on the contact:
+
+- **frictionless:** $f = \alpha\,n$ with $\alpha \ge 0$, one primitive wrench $(p\times n, n)$;
+- **point contact with friction** (Coulomb, coefficient $\mu$): any $f$ in the friction cone, where $f_n = f\cdot n$
+  is the normal part and $f_t$ the tangential rest, replaced here by a pyramid of $k$ edges
+  $f_j = n + \mu(\cos\theta_j\,t_1 + \sin\theta_j\,t_2)$, $\theta_j = 2\pi j/k$, and their non-negative combinations;
 - **soft finger:** friction plus a twisting moment about the normal, $|\tau| \le \gamma f_n$.
 
-Stack the primitive wrenches of all contacts as the columns of the **grasp map** $G$. The fingers
-apply $F = G\alpha$ with every $\alpha_j \ge 0$.
+$$|f_t| \le \mu\,f_n .$$
 
-**Example.** A finger at $c = (0.5, 0, 0)$ pressing along $n = (-1, 0, 0)$ with $\mu = 0.5$: the
-normal push gives the wrench $(0, 0, 0,\ -1, 0, 0)$ per newton; the pyramid edge that also pulls
-along $+y$ is $f = (-1, 0.5, 0)$, whose moment is $c\times f = (0, 0, 0.25)$, so its wrench is
-$(0, 0, 0.25,\ -1, 0.5, 0)$.
+### The grasp map
 
-A grasp is in **force closure** when it can balance *every* external wrench $F_{\text{ext}}$:
-some $\alpha \ge 0$ gives $G\alpha = -F_{\text{ext}}$. That holds exactly when the columns
-of $G$ have rank 6 and some strictly positive $\alpha$ gives $G\alpha = 0$: the fingers can squeeze
-the object with no net effect, then add whatever is needed. **Form closure** is the same test
-with frictionless contacts: the object is locked by geometry alone. Positively spanning
-$\mathbb{R}^6$ takes at least 7 vectors, so form closure needs at least 7 contacts in space (4 in
-the plane). Two point contacts with friction are never enough in space: every force they apply
-passes through $c_1$ or $c_2$, so none has a moment about the line $c_1c_2$, and a torque
-about that line cannot be resisted. For opposite fingers, whose normals lie along that line, soft fingers
-supply exactly that moment.
+Put the primitive wrenches of all contacts side by side as the columns of the **grasp map** $G$. The fingers apply
 
-How *well* a grasp holds is measured by the Ferrari–Canny margin $\varepsilon$: the radius of the
-largest ball about $0$ inside the convex hull of the primitive wrenches (moments divided by a length,
-here $L = 0.5$ m). With a total normal force of 1 N the grasp resists every wrench of norm up to $\varepsilon$.
+$$F = G\alpha, \qquad \alpha_j \ge 0 .$$
 
-**In the scene:** the cube is green in force closure and grey otherwise. Grey arrows are the fingers'
-normal pushes, orange lines the friction pyramids (cones opening outward from the contacts).
-Start with two opposite fingers with friction (not closed: the cube can spin about the line between
-them), then switch to soft fingers, or add a third finger. Set $\mu = 0$ to see friction grasps fall
-apart; slide finger 1 along its face to change the geometry.
+Example: a finger at $p = (0.5, 0, 0)$ pressing along $n = (-1, 0, 0)$ with $\mu = 0.5$. The normal push gives
+$(0, 0, 0,\ -1, 0, 0)$ per newton; the pyramid edge that also pulls along $+y$ is $f = (-1, 0.5, 0)$, whose moment
+is $p\times f = (0, 0, 0.25)$, so its wrench is $(0, 0, 0.25,\ -1, 0.5, 0)$.
+
+### Force closure and form closure
+
+A grasp is in **force closure** when it can balance *every* external wrench:
+
+$$\text{for every } F_{\text{ext}}: \quad G\alpha = -F_{\text{ext}} \ \text{ for some } \alpha \ge 0 .$$
+
+That holds exactly when the columns of $G$ have rank 6 and some strictly positive $\alpha$ gives $G\alpha = 0$: the
+fingers can squeeze the object with no net effect, then add whatever is needed. **Form closure** is the same test
+with frictionless contacts: the object is locked by geometry alone. Positively spanning $\mathbb{R}^6$ takes at
+least 7 vectors, so form closure needs at least 7 contacts in space (4 in the plane). Two point contacts with
+friction are never enough in space: every force they apply passes through $p_1$ or $p_2$, so none has a moment
+about the line $p_1p_2$, and a torque about that line cannot be resisted. For opposite fingers, whose normals lie
+along that line, soft fingers supply exactly that moment.
+
+### How well: the Ferrari–Canny margin
+
+The margin $\varepsilon$ is the radius of the largest ball about $0$ inside the convex hull of the primitive
+wrenches (moments divided by a length, here $L_\varepsilon = 0.5$ m):
+
+$$\varepsilon = \max\{r : |F| \le r \Rightarrow F \in \operatorname{conv}(G)\} .$$
+
+With a total normal force of 1 N the grasp resists every wrench of norm up to $\varepsilon$.
+
+### In the scene
+
+The cube is green in force closure and grey otherwise. Grey arrows are the fingers' normal pushes, orange lines
+the friction pyramids (opening outwards from the contacts). Start with two opposite fingers with friction (not
+closed: the cube can spin about the line between them), then switch to soft fingers, or add a third finger. Set
+$\mu = 0$ to see friction grasps fall apart; slide finger 1 along its face to change the geometry.
 """
 
     def build(self):

@@ -48,26 +48,30 @@ class LegLength(Exercise):
 
     def prompt(self, p):
         return (
-            f"A leg joins the base point $b = {vec(p['b'])}$ to the platform point $p = {vec(p['p'])}$ (platform "
+            f"A leg joins the base point $b = {vec(p['b'])}$ to the platform point $a = {vec(p['p'])}$ (platform "
             f"frame). The platform is turned by {num(p['yaw'])}° about the vertical $z$ axis and its origin is at "
-            f"$t = {vec(p['t'])}$. How long (m) is the leg?"
+            f"$p = {vec(p['t'])}$. How long (m) is the leg?"
         )
 
     def answer(self, p):
         return np.float64(sc.leg_lengths(*_one_leg(p["b"], p["p"]), yaw_pose(p["yaw"], p["t"]))[0])
 
     def hint(self, p):
-        return r"The platform point sits at $P = Rp + t$ in the base frame; the leg length is $l = |P - b|$."
+        return r"The platform point sits at $\bar a = Ra + p$ in the base frame; the leg length is $l = |\bar a - b|$."
 
     def solution(self, p):
         P = yaw_pose(p["yaw"], p["t"])[:3, :3] @ p["p"] + p["t"]
-        return f"$P = Rp + t = {vec(P)}$, $P - b = {vec(P - p['b'])}$, so $l = {num(self.answer(p))}$ m."
+        return (
+            f"$\\bar a = Ra + p = {vec(P)}$, $\\bar a - b = {vec(P - p['b'])}$, so $l = |\\bar a - b| = "
+            f"{num(self.answer(p))}$ m."
+        )
 
 
 class LegWrench(Exercise):
     key = "leg-wrench"
     title = "A leg as a zero-pitch wrench"
     labels = WRENCH
+    unit = True
 
     def params(self, rng):
         b = rp.integers(rng, -2, 2)
@@ -76,7 +80,7 @@ class LegWrench(Exercise):
 
     def prompt(self, p):
         return (
-            f"A Stewart-platform leg runs from $b = {vec(p['b'])}$ on the base to $P = {vec(p['P'])}$ on the "
+            f"A Stewart-platform leg runs from $b = {vec(p['b'])}$ on the base to $\\bar a = {vec(p['P'])}$ on the "
             "platform (both in the base frame). Find the unit wrench $\\$ = (m, f)$ it applies to the platform when "
             "it pushes with 1 N (moments about the base origin)."
         )
@@ -86,7 +90,8 @@ class LegWrench(Exercise):
 
     def hint(self, p):
         return (
-            r"The leg can only push along its own line, with unit direction $u = (P - b)/|P - b|$; a force along "
+            r"The leg can only push along its own line, with unit direction $u = (\bar a - b)/|\bar a - b|$; a force "
+            r"along "
             r"a line through $b$ has moment $b\times u$ about the origin: $\$ = (b\times u,\ u)$."
         )
 
@@ -106,12 +111,15 @@ class LegRate(Exercise):
     def params(self, rng):
         b = rp.integers(rng, -2, 2)
         b[2] = 0.0
-        P = b + np.abs(_leg_vector(rng)) * [rng.choice([-1, 1]), rng.choice([-1, 1]), 1]
-        return {"b": b, "P": P, "V": rp.integers(rng, -2, 2, 6, nonzero=True)}
+        while True:
+            P = b + np.abs(_leg_vector(rng)) * [rng.choice([-1, 1]), rng.choice([-1, 1]), 1]
+            p = {"b": b, "P": P, "V": rp.integers(rng, -2, 2, 6, nonzero=True)}
+            if abs(self.answer(p)) > 1e-9:  # a twist reciprocal to the leg leaves it as long as it was
+                return p
 
     def prompt(self, p):
         return (
-            f"A leg runs from $b = {vec(p['b'])}$ to the platform point now at $P = {vec(p['P'])}$. The platform "
+            f"A leg runs from $b = {vec(p['b'])}$ to the platform point now at $\\bar a = {vec(p['P'])}$. The platform "
             f"moves with the spatial twist $V = {vec(p['V'])}$. At what rate $\\dot l$ (m/s) does the leg extend?"
         )
 
@@ -121,7 +129,8 @@ class LegRate(Exercise):
 
     def hint(self, p):
         return (
-            r"$\dot l = u\cdot v_P$ with $v_P = v + \omega\times P$; equivalently $\dot l = \$\circ V = "
+            r"$\dot l = u\cdot v_{\bar a}$ with $v_{\bar a} = v + \omega\times\bar a$; equivalently $\dot l = \$\circ "
+            r"V = "
             r"(b\times u)\cdot\omega + u\cdot v$, the reciprocal product of the leg's unit wrench with the twist."
         )
 
@@ -129,7 +138,10 @@ class LegRate(Exercise):
         d = p["P"] - p["b"]
         u = d / np.linalg.norm(d)
         vP = sc.point_velocity(p["V"], p["P"])
-        return f"$u = {vec(u)}$, $v_P = {vec(vP)}$, so $\\dot l = u\\cdot v_P = {num(self.answer(p))}$ m/s."
+        return (
+            f"$u = {vec(u)}$, $v_{{\\bar a}} = {vec(vP)}$, so $\\dot l = u\\cdot v_{{\\bar a}} = "
+            f"{num(self.answer(p))}$ m/s."
+        )
 
 
 LEG_TYPES = {"UPS": (2, 1, 3), "SPS": (3, 1, 3), "RPS": (1, 1, 3), "PUS": (1, 2, 3), "RRS": (1, 1, 3)}
@@ -141,10 +153,13 @@ class Mobility(Exercise):
     title = "Counting freedoms"
 
     def params(self, rng):
-        spatial = bool(rng.random() < 0.7)
-        types = LEG_TYPES if spatial else PLANAR_LEGS
-        name = list(types)[rng.integers(len(types))]
-        return {"spatial": spatial, "leg": name, "k": int(rng.choice([2, 3, 4, 6] if spatial else [2, 3]))}
+        while True:
+            spatial = bool(rng.random() < 0.7)
+            types = LEG_TYPES if spatial else PLANAR_LEGS
+            name = list(types)[rng.integers(len(types))]
+            p = {"spatial": spatial, "leg": name, "k": int(rng.choice([2, 3, 4, 6] if spatial else [2, 3]))}
+            if self.answer(p) != 0:  # a count of 0 is a guess away
+                return p
 
     def count(self, p):
         freedoms = (LEG_TYPES if p["spatial"] else PLANAR_LEGS)[p["leg"]]
@@ -154,8 +169,8 @@ class Mobility(Exercise):
         where = "in space" if p["spatial"] else "in the plane"
         return (
             f"A platform is carried above the ground {where} by {p['k']} identical {p['leg']} legs (each leg: "
-            "three joints in that order from the ground, two moving links between them). What mobility $M$ does "
-            "the Grübler–Kutzbach formula give?"
+            "three joints in that order from the ground, two moving links between them). How many degrees of "
+            "freedom (dof) does the Grübler–Kutzbach count give?"
         )
 
     def answer(self, p):
@@ -165,16 +180,17 @@ class Mobility(Exercise):
     def hint(self, p):
         lam = 6 if p["spatial"] else 3
         return (
-            f"$M = \\lambda(N - 1 - J) + \\sum f_i$ with $\\lambda = {lam}$; $N$ counts every link including the "
-            "ground and the platform, $J$ the joints. R and P have 1 freedom, U 2, S 3."
+            f"$\\mathrm{{dof}} = \\lambda(\\text{{links}} - 1 - \\text{{joints}}) + \\sum f_i$ with $\\lambda = "
+            f"{lam}$; "
+            "the links include the ground and the platform. R and P have 1 freedom, U 2, S 3."
         )
 
     def solution(self, p):
         n, j, freedoms = self.count(p)
         lam = 6 if p["spatial"] else 3
         return (
-            f"$N = 2 + 2\\cdot{p['k']} = {n}$, $J = 3\\cdot{p['k']} = {j}$, $\\sum f_i = {sum(freedoms)}$: "
-            f"$M = {lam}({n} - 1 - {j}) + {sum(freedoms)} = {num(self.answer(p))}$."
+            f"links $= 2 + 2\\cdot{p['k']} = {n}$, joints $= 3\\cdot{p['k']} = {j}$, $\\sum f_i = {sum(freedoms)}$: "
+            f"$\\mathrm{{dof}} = {lam}({n} - 1 - {j}) + {sum(freedoms)} = {num(self.answer(p))}$."
         )
 
 
@@ -183,50 +199,71 @@ class StewartPlatform(Lesson):
     number = 20
     title = "Parallel mechanisms: the Stewart platform"
     summary = "Six legs, six zero-pitch wrenches: statics by one 6×6 matrix, and what happens when it turns singular."
+    needs = ("lines-brackets", "power-reciprocity", "statics")
     exercises = (LegLength(), LegWrench(), LegRate(), Mobility())
     camera = ((2.8, -3.4, 2.4), (0.0, 0.0, 0.6))
     text = r"""
-A **Stewart–Gough platform** carries a moving platform on six legs. Each leg has a universal
-joint at the base, a prismatic actuator and a spherical joint at the platform (U-P-S). The
-spherical joint passes only a force through its centre, and the universal joint lets the leg
-swing freely across its line in both directions, so that force must lie along the leg: with the
-actuator force $f_i$, leg $i$ applies the **zero-pitch wrench** $f_i\,\$_i$, where
+A **Stewart–Gough platform** carries a moving platform on six legs. Where a serial arm's joints give twists, a
+parallel platform's legs give wrenches: its statics and its velocities both come from one $6\times6$ matrix of
+lines.
 
-$$\$_i = (b_i\times u_i,\ u_i), \qquad u_i = \frac{P_i - b_i}{l_i},$$
+### Each leg is a line
 
-$b_i$ is the base point, $P_i = R p_i + t$ the platform point in the base frame and $l_i$ the
-leg length (inverse kinematics is just this distance). The six unit wrenches are the columns
-of the **line matrix** $L = [\,\$_1 \cdots \$_6\,]$:
+Each leg has a universal joint at the base, a prismatic actuator and a spherical joint at the platform (U-P-S).
+The spherical joint passes only a force through its centre, and the universal joint lets the leg swing freely
+across its line, so that force must lie along the leg: with the actuator force $f_i$, leg $i$ applies the
+**zero-pitch wrench** $f_i\,\$_i$, where
+
+$$\$_i = (b_i\times u_i,\ u_i), \qquad u_i = \frac{\bar a_i - b_i}{l_i}, \qquad \bar a_i = R a_i + p .$$
+
+$b_i$ is the base point, $a_i$ the platform point in the platform frame, $\bar a_i$ the same point in the base frame
+for the platform pose $T = (R, p)$, and $l_i = |\bar a_i - b_i|$ the leg length: inverse kinematics is just this
+distance.
+
+### The line matrix
+
+The six unit wrenches are the columns of the **line matrix** $L = [\,\$_1 \cdots \$_6\,]$:
 
 $$F = L f \quad\text{(statics)}, \qquad \dot l = L^{\mathsf T} V \quad\text{(kinematics)}.$$
 
-The second line is reciprocity at work: a leg extends at
-$\dot l_i = \$_i\circ V = (b_i\times u_i)\cdot\omega + u_i\cdot v$, the power its unit force
-would deliver on the platform twist $V$. A serial arm has twists as the columns of its
-Jacobian; a parallel platform has wrenches as the columns of its line matrix.
+The second line is reciprocity ({lesson:power-reciprocity}): a leg extends at
+$\dot l_i = \$_i\circ V = (b_i\times u_i)\cdot\omega + u_i\cdot v$, the power its unit force would deliver on the
+platform twist $V$. A serial arm has twists as the columns of its Jacobian; a parallel platform has wrenches as
+the columns of its line matrix. Example: at the demo design's home pose (base radius $r_b = 1$ m, platform radius
+$r_p = 0.6$ m, height 1 m) every leg is 1.2003 m long with $u_z = 1/1.2003$; holding 100 N at the platform centre,
+the six legs share the load equally, $6fu_z = 100$, so $f = 20.005$ N each.
 
-**Example.** At the demo design's home pose (base radius 1 m, platform radius 0.6 m, height 1 m)
-all legs have length $1.2003$ m and vertical component $u_z = 1/1.2003$. Holding a weight of 100 N at
-the platform centre, the six legs share the load equally: $6 f u_z = 100$, so $f = 20.005$ N each.
+### Singularities
 
-**Singularities.** When the six leg lines become linearly dependent, $\det L = 0$. Then
-some twist $V \ne 0$ is reciprocal to every leg, $L^{\mathsf T}V = 0$: the platform can move
-(infinitesimally) with all legs locked. And some wrenches can no longer be balanced by any leg
-forces; near the singularity the forces needed grow like $1/\sigma_{\min}(L)$. The demo design is
-singular whenever the platform is turned by $\pm 90°$ about the vertical axis: there the free
-twist is a screw about the vertical axis through the centre, of pitch
-$\mp r_b r_p\cos\beta/z$ ($\beta = 40°$ here, $z$ the height).
+When the six leg lines become dependent, $\det L = 0$:
 
-**Mobility.** The Grübler–Kutzbach count $M = 6(N - 1 - J) + \sum f_i$ gives, for $N = 14$ links
-(ground, platform, two per leg), $J = 18$ joints and $\sum f_i = 6(2 + 1 + 3) = 36$:
-$M = 6(14 - 1 - 18) + 36 = 6$. With S-P-S legs it gives 12, six of them idle spins of the legs
-about their own lines.
+$$L^{\mathsf T}V = 0 \quad \text{for some twist } V \ne 0 .$$
 
-**In the scene:** the legs are coloured by their force (blue pushes, red pulls), with arrows at
-the platform; the load (weight and side force at the platform centre) is drawn in red. Turn the
-*yaw* towards $90°$: the determinant falls, the condition number and the leg forces explode, and
-within 2 % of singular the nearly free twist appears as a screw axis. Tick *leg lines* to see the
-six wrench axes extended through space.
+The platform can then move (to first order) with all legs locked, and some wrenches can no longer be balanced by
+any leg forces; near there the forces needed grow like $1/\sigma_{\min}(L)$. For the demo design this happens
+whenever the platform is **level** (no roll, no pitch) and turned by $\pm90°$ about the vertical, at every height
+and every sideways offset. If it is also **centred** ($x = y = 0$), the free twist is a screw about the vertical
+axis through the centre, of pitch $\mp r_b r_p\cos\beta/z$ ($\beta = 40°$ here, $z$ the height); shifted sideways,
+the free screw tilts (at $x = 0.2$ m it leans by 11° and its pitch is $-0.442$ m/rad at $z = 1$). Roll or pitch
+the platform and the singularity at $\pm90°$ goes away: at yaw $90°$ with a roll of $10°$, $\det L \approx
+-2.3\times10^{-3}$.
+
+### Counting freedoms
+
+The Grübler–Kutzbach count, with $\lambda = 6$ in space, gives for 14 links (ground, platform, two per leg), 18
+joints and $\sum f_i = 6(2 + 1 + 3) = 36$:
+
+$$\mathrm{dof} = \lambda(\text{links} - 1 - \text{joints}) + \sum_i f_i = 6(14 - 1 - 18) + 36 = 6 .$$
+
+With S-P-S legs it gives 12, six of them idle spins of the legs about their own lines.
+
+### In the scene
+
+The legs are coloured by their force (blue pushes, red pulls), with arrows at the platform; the load (weight and
+side force at the platform centre) is drawn in red. Turn the *yaw* towards $90°$ with the platform level: the
+determinant falls, the condition number and the leg forces explode, and within 2 % of singular the nearly free
+twist appears as a screw axis. Add a little roll and the singularity is gone; shift the platform and watch the
+free screw tilt. Tick *leg lines* to see the six wrench axes extended through space.
 """
 
     def build(self):

@@ -31,12 +31,15 @@ class DecoupledPoint(Exercise):
     labels = XYZ
 
     def params(self, rng):
-        return {
-            "p0": rp.integers(rng, -2, 2),
-            "p1": rp.integers(rng, -2, 2, nonzero=True),
-            "angle": rp.choice(rng, ANGLES),
-            "s": rp.choice(rng, FRACTIONS),
-        }
+        while True:
+            p = {
+                "p0": rp.integers(rng, -2, 2),
+                "p1": rp.integers(rng, -2, 2, nonzero=True),
+                "angle": rp.choice(rng, ANGLES),
+                "s": rp.choice(rng, FRACTIONS),
+            }
+            if not np.allclose(p["p0"], p["p1"]) and np.any(self.answer(p)):  # a still origin: no question
+                return p
 
     def prompt(self, p):
         return (
@@ -62,12 +65,15 @@ class SclerpPoint(Exercise):
 
     def params(self, rng):
         z = np.array([0.0, 0.0, 1.0])
-        return {
-            "q": rp.perpendicular_point(rng, z, -2, 2),
-            "angle": rp.choice(rng, ANGLES),
-            "d": rp.choice(rng, [0.0, 0.0, 1.0, -1.0, 2.0]),
-            "s": rp.choice(rng, FRACTIONS),
-        }
+        while True:
+            p = {
+                "q": rp.perpendicular_point(rng, z, -2, 2),
+                "angle": rp.choice(rng, ANGLES),
+                "d": rp.choice(rng, [0.0, 0.0, 1.0, -1.0, 2.0]),
+                "s": rp.choice(rng, FRACTIONS),
+            }
+            if np.any(np.round(self.answer(p), 9)) and not np.allclose(self.answer(p), p["q"]):
+                return p
 
     def prompt(self, p):
         return (
@@ -126,43 +132,65 @@ class Interpolation(Lesson):
     number = 22
     title = "Interpolation: ScLERP along the screw"
     summary = "Blending two poses along their screw with dual quaternions, against slerp-plus-lerp."
+    needs = ("chasles", "exponential", "adjoint")
     exercises = (DecoupledPoint(), SclerpPoint(), DualQuaternion())
     duration = 4.0
     camera = ((0.5, -6.0, 4.0), (0.0, 0.0, 0.3))
     text = r"""
-A robot path, a camera move or a keyframe animation needs poses *between* two given poses $T_0$
-and $T_1$. Two natural answers:
+A robot path, a camera move or a keyframe animation needs poses *between* two given poses $T_0$ and $T_1$. There
+are two natural answers, and only one of them depends on nothing but the body.
 
-- **Decoupled:** turn the rotation by slerp, $R(s) = R_0\,e^{s\log(R_0^{\mathsf T}R_1)}$, and move the
-  origin of the frame on the straight line $p(s) = (1 - s)\,p_0 + s\,p_1$.
-- **ScLERP** (screw-linear interpolation): follow the screw of the displacement (lesson 1),
-  $T(s) = T_0\,e^{s\log(T_0^{-1}T_1)}$. Every point of the body turns about one fixed axis at a
-  steady rate while sliding steadily along it.
+### Decoupled interpolation
 
-Both rotate the body in exactly the same way; they differ in where the body goes. Under ScLERP every point
-follows a helix about the screw axis. Under decoupled interpolation the frame's origin goes straight, so the
-result depends on *where the frame was attached*: put the origin somewhere else on the same body
-and you get another motion. ScLERP does not care: interpolating $T_0X$ and $T_1X$ and undoing $X$ gives the same
-motion for every body-fixed offset $X$. The two
-agree only when the screw axis passes through the frame's origin $p_0$ (or when there is no rotation).
+Turn the rotation by slerp and move the frame's origin on the straight line between the two:
 
-**Dual quaternions** make ScLERP cheap. A pose $T = (R, p)$ is the unit dual quaternion
-$Q = r + \varepsilon\,\tfrac12 (0, p)\,r$ with $r$ the unit quaternion of $R$ and $\varepsilon^2 = 0$;
-products of dual quaternions compose poses and $Q^*$ inverts one. With $D = Q_0^*Q_1$ (the
-relative pose, sign chosen the short way round),
+$$R(s) = R_0\,e^{s\log(R_0^{\mathsf T}R_1)}, \qquad p(s) = (1 - s)\,p_0 + s\,p_1, \qquad s\in[0, 1].$$
+
+### ScLERP: along the screw
+
+Screw-linear interpolation follows the screw of the displacement ({lesson:chasles}, {lesson:exponential}):
+
+$$T(s) = T_0\,e^{s\log(T_0^{-1}T_1)} .$$
+
+Every point of the body turns about one fixed axis at a steady rate while sliding steadily along it.
+
+### Where they differ
+
+Both turn the body in exactly the same way; they differ in where it goes. Under ScLERP every point follows a helix
+about the screw axis. Under decoupled interpolation the frame's origin goes straight, so the result depends on
+*where the frame was attached*: put the origin somewhere else on the same body and you get another motion. ScLERP
+does not care: interpolating $T_0X$ and $T_1X$ and undoing $X$ gives the same motion for every body-fixed offset
+$X$,
+
+$$T_0X\,e^{s\log((T_0X)^{-1}T_1X)}\,X^{-1} = T_0\,e^{s\log(T_0^{-1}T_1)} .$$
+
+The two agree only when the screw axis passes through the frame's origin $p_0$ (or when there is no rotation).
+
+### Dual quaternions
+
+Dual quaternions make ScLERP cheap. A pose $T = (R, p)$ is the unit dual quaternion
+$Q = r + \varepsilon\,\tfrac12(0, p)\,r$, with $r$ the unit quaternion of $R$ and $\varepsilon^2 = 0$; products of dual
+quaternions compose poses and $Q^*$ inverts one. With $D = Q_0^*Q_1$ (the relative pose, its sign chosen the short
+way round),
 
 $$Q(s) = Q_0\,D^{s}, \qquad D^{s} = e^{s\log D}.$$
 
-**Example.** $T_0 = I$, and $T_1$ turns by $90°$ about the vertical axis through $q = (1, 0, 0)$,
-so the origin ends at $(1, -1, 0)$. Halfway, ScLERP has turned $45°$ about that axis: the origin
-is at $q + R_z(45°)(0 - q) = (0.2929, -0.7071, 0)$, on the circle about the axis. Decoupled
-interpolation puts it at $(0.5, -0.5, 0)$, on the chord, $0.2929$ m away, with the same
-orientation.
+### Example
 
-**In the scene:** orange is ScLERP, blue is decoupled; grey and green ghosts are $T_0$ and $T_1$.
-The curves are the paths of the frame origin (thick) and of a corner of the box (thin); the red line is
-ScLERP's screw axis. Press *play*, move the goal, then slide the frame origin along the box: the blue
-motion changes, the orange one does not. Choose *side by side* to separate the two.
+$T_0 = I$, and $T_1$ turns by $90°$ about the vertical axis through $q = (1, 0, 0)$, so that the origin ends at
+$(1, -1, 0)$. Halfway, ScLERP has turned $45°$ about that axis: the origin is at
+
+$$q + R_z(45°)(0 - q) = (0.2929, -0.7071, 0),$$
+
+on the circle about the axis. Decoupled interpolation puts it at $(0.5, -0.5, 0)$, on the chord, $0.2929$ m away,
+with the same orientation.
+
+### In the scene
+
+Orange is ScLERP, blue is decoupled; the grey and green ghosts are $T_0$ and $T_1$. The curves are the paths of
+the frame's origin (thick) and of a corner of the box (thin); the red line is ScLERP's screw axis. Tick *play*,
+move the goal, then slide the frame's origin along the box: the blue motion changes, the orange one does not.
+Choose *side by side* to separate the two.
 """
 
     T0 = yaw_pose(-30.0, [-1.0, -0.6, 0.0])
@@ -191,6 +219,7 @@ motion changes, the orange one does not. Choose *side by side* to separate the t
             g["corner-path"] = PolylineView(self.scene, self.name(key, "corner-path"), color, thickness=1.5)
             self.groups[key] = g
         self.axis = ScrewAxisView(self.scene, self.name("sclerp", "axis"), name="ScLERP screw", length=5.0)
+        self.axis.highlight = {0: palette.RED}  # its own colour, the one the text names (not its pitch class)
 
     def goal_pose(self) -> np.ndarray:
         return yaw_tilt_pose(self.yaw.value, self.tilt.value, (self.x.value, self.y.value, self.z.value))
