@@ -154,6 +154,14 @@ FORBIDDEN = (
 )
 
 
+COLOURS = (
+    "**Colours.** A screw axis is coloured by its pitch class in every scene: blue for pitch 0 (a turn, a force "
+    "on a line), orange for a positive and purple for a negative pitch, green for an infinite pitch (a translation, "
+    "a couple), then drawn as a direction only. Angular velocity $\\omega$ is red and the velocity $v$ blue; a force "
+    "is red and a couple purple. Where a lesson's text names another colour for an object, that object is drawn in it."
+)
+
+
 def markdown() -> str:
     """The conventions page: one table per topic, symbols as LaTeX, each with the lesson that introduces it."""
     parts = [
@@ -170,4 +178,5 @@ def markdown() -> str:
         if note:
             lines += ["", note]
         parts.append("\n".join(lines))
+    parts.append(COLOURS)
     return "\n\n".join(parts)

@@ -125,20 +125,29 @@ def test_first_and_last_lessons_have_one_neighbour(app):
         app.open(tab, "lesson", id="no-such-lesson")
 
 
-def test_animated_lesson_plays_and_stops_on_close(app):
+def test_animated_lesson_opens_paused_plays_and_stops_on_close(app):
     import time
 
     tab = Tab(app.server, 15)
     page = app.open(tab, "lesson", id="chasles")
+    assert page.lesson._thread is None and not page.lesson.playing.value  # an idle tab costs nothing
     t0 = page.lesson.time_slider.value
     page.lesson.playing.value = True
+    thread = page.lesson._thread
+    assert thread is not None and thread.is_alive()
     deadline = time.time() + 5
     while page.lesson.time_slider.value == t0 and time.time() < deadline:
         time.sleep(0.05)
     assert page.lesson.time_slider.value != t0
+    page.lesson.playing.value = False  # pausing ends the thread
+    thread.join(timeout=2)
+    assert not thread.is_alive() and page.lesson._thread is None
+    page.lesson.playing.value = True  # and playing again starts a new one
+    thread = page.lesson._thread
+    assert thread.is_alive()
     app.open(tab, "home")
-    page.lesson._thread.join(timeout=2)
-    assert not page.lesson._thread.is_alive()
+    thread.join(timeout=2)
+    assert not thread.is_alive()
 
 
 def _recording(html: str) -> dict:
@@ -181,9 +190,53 @@ def test_animation_thread_stops_when_the_tab_disconnects(app):
 
     tab = Tab(app.server, 16)
     page = app.open(tab, "lesson", id="chasles")
-    assert page.lesson._thread.is_alive()
+    page.lesson.playing.value = True
+    thread = page.lesson._thread
+    assert thread.is_alive()
     assert pages._open_lessons[16] is page.lesson
     for cb in list(app.server._client_disconnect_cb):  # what viser runs when the tab goes away
         cb(tab)
-    page.lesson._thread.join(timeout=2)
-    assert not page.lesson._thread.is_alive()
+    thread.join(timeout=2)
+    assert not thread.is_alive()
+
+
+def test_a_lesson_opens_with_its_needs_and_a_way_to_the_conventions(app):
+    tab = Tab(app.server, 17)
+    page = app.open(tab, "lesson", id="statics")
+    assert "You need" in page.needs.content
+    assert set(page.need_buttons) == set(catalog.get("statics").needs)
+    assert "lesson " in page.text.content and "{lesson:" not in page.text.content  # references numbered
+    click(page.need_buttons["jacobian"])
+    assert app.page(tab).lesson_cls.id == "jacobian"
+    click(app.page(tab).conventions_button)
+    conv = app.page(tab)
+    assert conv.key == "conventions" and "<math" in conv.table.content and "Colours" in conv.table.content
+    click(conv.back_button)
+    assert app.page(tab).lesson_cls.id == "jacobian" and not tab.notes
+
+
+def test_lessons_read_in_a_wide_panel(app, monkeypatch):
+    widths = []
+    monkeypatch.setattr(type(app), "_theme", staticmethod(lambda client, width: widths.append(width)))
+    tab = Tab(app.server, 18)
+    app.open(tab, "home")
+    app.open(tab, "lesson", id="twists")
+    app.open(tab, "lesson", id="pitch")  # no change between lessons
+    app.open(tab, "conventions", back="pitch")
+    app.open(tab, "lessons")
+    assert widths == ["large", "medium"]
+
+
+def test_screwlab_lesson_takes_a_number_as_lessons_prints_it(monkeypatch, capsys):
+    from screwlab import cli
+    from screwlab.lessons import cli as lesson_cli
+
+    opened = []
+    monkeypatch.setattr(lesson_cli, "serve", lambda args, page, params: opened.append((page, params)) or 0)
+    assert cli.main(["lesson", "3"]) == 0 and opened[-1] == ("lesson", {"id": "pitch"})
+    assert cli.main(["lesson", "03"]) == 0 and opened[-1] == ("lesson", {"id": "pitch"})
+    assert cli.main(["lesson", "pitch"]) == 0 and opened[-1] == ("lesson", {"id": "pitch"})
+    assert cli.main(["lessons"]) == 0
+    assert "  3  pitch" in capsys.readouterr().out
+    assert cli.main(["lesson", "99"]) == 2
+    assert "no lesson number 99" in capsys.readouterr().err
