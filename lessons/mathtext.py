@@ -1,6 +1,7 @@
 """Markdown with LaTeX math → markdown with MathML, for viser's GUI markdown (which shows raw `$`).
 
-`$…$` becomes inline MathML, `$$…$$` display MathML (latex2mathml, converted on the server).
+`$…$` becomes inline MathML, `$$…$$` display MathML (latex2mathml, converted on the server), one line per part
+of a display split at its top-level `\\qquad`s.
 Code spans and fenced code blocks are left alone; `\\$` is a literal dollar sign.
 The MathML is raw HTML and viser does not sanitize it: only trusted lesson text goes through
 `render`, never student input.
@@ -35,10 +36,40 @@ def latex(tex: str, display: bool = False) -> str:
     return mathml.replace("*", "&#42;").replace("_", "&#95;").replace("\n", " ")
 
 
+def display_parts(tex: str) -> list[str]:
+    """A display equation split at its top-level `\\qquad`s (outside braces and environments): each part is
+    set on a line of its own, so that a row of equations fits a narrow reading panel."""
+    parts, depth, env, start, i = [], 0, 0, 0, 0
+    while i < len(tex):
+        if tex.startswith("\\begin{", i):
+            env += 1
+        elif tex.startswith("\\end{", i):
+            env -= 1
+        elif tex[i] == "{":
+            depth += 1
+        elif tex[i] == "}":
+            depth -= 1
+        elif tex.startswith("\\qquad", i) and depth == 0 and env == 0 and not tex[i + 6 : i + 7].isalpha():
+            parts.append(tex[start:i])
+            start = i = i + 6
+            continue
+        i += 1
+    parts.append(tex[start:])
+    return [p.strip() for p in parts if p.strip()]
+
+
+def _display(tex: str) -> str:
+    """Display math, one block per part, each in a box that scrolls sideways rather than being cut off."""
+    return "".join(
+        f'<div style="overflow-x:auto;overflow-y:hidden">{latex(part, display=True)}</div>'
+        for part in display_parts(tex)
+    )
+
+
 def _render_prose(text: str) -> str:
     def sub(m: re.Match) -> str:
         if m.group(1) is not None:
-            return latex(m.group(1), display=True)
+            return _display(m.group(1))
         return latex(m.group(2))
 
     return _MATH.sub(sub, text).replace("\\$", "$")

@@ -51,7 +51,7 @@ def test_lesson_latex_converts(cls):
     for tex, display in frags:
         mathtext.latex(tex, display)  # raises MathError naming the fragment
     html = mathtext.render(cls.text)
-    assert html.count("<math") == len(frags)
+    assert html.count("<math") == sum(len(mathtext.display_parts(t)) if display else 1 for t, display in frags)
     assert "$" not in re.sub(r"<math.*?</math>", "", html, flags=re.DOTALL).replace("\\$", "")
 
 

@@ -69,6 +69,7 @@ def test_a_lesson_opens_with_what_it_needs(cls):
 def test_references_point_back_and_are_never_written_as_numbers(cls):
     for text in _all_texts(cls):
         assert not re.search(r"\b[Ll]essons? \d", text), f"{cls.id}: write {{lesson:ID}}, not a number: {text[:80]}"
+        assert not re.search(r"(^|[.!?]\s+)\{lesson:", text.strip()), f"{cls.id}: a sentence starts {{Lesson:…}}"
         for ref in catalog.references(text):
             assert catalog.get(ref).number < cls.number, f"{cls.id} refers forward to {ref}"
         catalog.expand(text)

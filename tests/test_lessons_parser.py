@@ -213,3 +213,14 @@ def test_mathtext_refuses_bad_latex():
     with pytest.raises(mathtext.MathError):
         mathtext.render(r"a matrix $\begin{bmatrix} [1 \\ 2 \end{bmatrix}$")
     assert "<math" in mathtext.render(r"$\begin{bmatrix} \lbrack 1 \\ 2 \end{bmatrix}$")
+
+
+def test_a_row_of_display_equations_is_set_one_per_line():
+    tex = r"a = 1, \qquad \begin{bmatrix} b \qquad c \end{bmatrix} = \text{x \qquad y}, \qquad \qquadish"
+    assert mathtext.display_parts(tex) == [
+        r"a = 1,",
+        r"\begin{bmatrix} b \qquad c \end{bmatrix} = \text{x \qquad y},",
+        r"\qquadish",
+    ]
+    html = mathtext.render(r"$$x \qquad y$$")
+    assert html.count('display="block"') == 2 and html.count("overflow-x:auto") == 2

@@ -192,7 +192,7 @@ class NewtonEuler(Lesson):
     duration = 13 * STEP_TIME  # the UR5's 2·6 + 1 steps; the planar arm's 7 take the same time
     camera = ((2.5, -6.5, 4.0), (0.8, 0.0, 1.6))
     text = r"""
-{lesson:chain-dynamics} wrote each joint torque as a sum over the links beyond it. Computed as written, that sum
+{Lesson:chain-dynamics} wrote each joint torque as a sum over the links beyond it. Computed as written, that sum
 costs a lot; computed link by link, it becomes two short passes along the chain, the recursive Newton–Euler
 algorithm. Here both passes run in the fixed frame, as Selig writes them.
 
