@@ -107,7 +107,7 @@ def test_pitch_answers():
         if not np.any(w):
             assert math.isinf(h)
             seen_inf = True
-            assert ex.check("inf", p).correct
+            assert ex.check("inf", p).correct and ex.check("-inf", p).correct  # ∞ has no sign
         else:
             assert h == pytest.approx(float(w @ v) / float(w @ w))
     assert seen_inf, "the pitch exercise should sometimes be a translation"
@@ -153,3 +153,11 @@ def test_velocity_field_is_helicoidal():
     p = np.array([0.4, 2.0, -1.0])
     p_rot = ax.point + R @ (p - ax.point)
     np.testing.assert_allclose(sc.point_velocity(V, p_rot), R @ sc.point_velocity(V, p), atol=1e-12)
+
+
+def test_the_rate_slider_of_lesson_4_is_a_signed_theta_dot(server):
+    lesson = l4.VelocityField(server.scene, server.gui, root="/test/l4-rate")
+    try:
+        assert "θ̇" in lesson.rate.label and "|ω|" not in lesson.rate.label and lesson.rate.min < 0 < lesson.rate.max
+    finally:
+        lesson.close()

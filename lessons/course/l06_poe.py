@@ -59,9 +59,11 @@ class PlanarTool(Exercise):
 
     def solution(self, p):
         c = np.cumsum(p["theta"])
+        links = [p["L"][i] * np.array([np.cos(c[i]), np.sin(c[i]), 0.0]) for i in range(3)]
         return (
             f"The links point at the angles $\\theta_1, \\theta_1 + \\theta_2, \\theta_1 + \\theta_2 + \\theta_3 = "
-            f"{angles_tex(c)}$; adding $\\ell_i(\\cos, \\sin)$ of each gives the tool at ${vec(self.answer(p))}$."
+            f"{angles_tex(c)}$, so they are the vectors $\\ell_i(\\cos, \\sin, 0) = {vec(links[0])}, {vec(links[1])}, "
+            f"{vec(links[2])}$; their sum puts the tool at ${vec(self.answer(p))}$."
         )
 
 

@@ -78,10 +78,17 @@ class SelfMotion(Exercise):
     def solution(self, p):
         S, _ = planar_3r(p["L"])
         q = sc.screw_axis(sc.jacobian_space(S, p["theta"]).T).point
+        far = q[int(np.argmax(np.linalg.norm(q - q[0], axis=1)))] - q[0]  # a joint off joint 1, on the line
+        e = far / np.linalg.norm(far)
+        s_pos = (q - q[0]) @ e  # the joints' positions along their common line, from joint 1
+        r = self.answer(p)
         return (
-            f"The joints are at ${vec(q[0][:2])}$, ${vec(q[1][:2])}$ and ${vec(q[2][:2])}$. Solving the two "
-            f"equations gives $\\dot\\theta = {vec(self.answer(p))}$ rad/s: joint 1's rotation is undone by the "
-            "other two: the links move, but the tool stands still (to first order)."
+            f"The joints are at ${vec(q[0][:2])}$, ${vec(q[1][:2])}$ and ${vec(q[2][:2])}$, at the positions "
+            f"$s = {vec(s_pos)}$ along their common line. The two equations $1 + \\dot\\theta_2 + \\dot\\theta_3 = 0$ "
+            f"and "
+            f"${num(s_pos[1])}\\dot\\theta_2 + {num(s_pos[2])}\\dot\\theta_3 = 0$ give "
+            f"$\\dot\\theta = {vec(r)}$ rad/s: joint 1's rotation is undone by the other two; the links move, but the "
+            "tool stands still (to first order)."
         )
 
 

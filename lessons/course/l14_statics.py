@@ -67,8 +67,15 @@ class TipForceTorques(Exercise):
         S, M = planar_3r(p["L"])
         T = sc.fk_space(M, S, p["theta"])
         F = sc.wrench_from_force(p["f"], T[:3, 3])
+        J = sc.jacobian_space(S, p["theta"])
+        q = sc.screw_axis(J.T).point
+        arms = "; ".join(
+            f"joint {i + 1} at ${vec(q[i][:2])}$: $((p - q_{i + 1})\\times f)_z = "
+            f"{num(np.cross(T[:3, 3] - q[i], p['f'])[2])}$"
+            for i in range(3)
+        )
         return (
-            f"The tool is at $p = {vec(T[:3, 3])}$, $F_s = {vec(F)}$, and "
+            f"The tool is at $p = {vec(T[:3, 3])}$, so $F_s = (p\\times f, f) = {vec(F)}$. Joint by joint, {arms}: "
             f"$\\tau = J_s^{{\\mathsf T}}F_s = {vec(self.answer(p))}$ N·m."
         )
 
