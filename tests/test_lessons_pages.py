@@ -157,11 +157,12 @@ def _recording(html: str) -> dict:
     return msgspec.msgpack.decode(inner[8 : 8 + n])
 
 
-@pytest.mark.parametrize("lesson_id", ["chasles", "twists"])
+@pytest.mark.parametrize("lesson_id", ["chasles", "twists", "newton-euler"])
 def test_export_writes_one_offline_file(tmp_path, lesson_id):
     path = export_lesson(lesson_id, tmp_path / f"{lesson_id}.html")
     html = path.read_text(encoding="utf-8")
     assert path.stat().st_size > 100_000 and NOTE in html and f"screwlab lesson {lesson_id}" in html
+    assert "{lesson:" not in html and "You need" in html
     assert not re.search(r"""(src|href)=["']https?://""", html), "the export must not load anything online"
     rec = _recording(html)
     if catalog.get(lesson_id).duration > 0:
