@@ -140,10 +140,18 @@ class Lesson:
             self.refresh()  # (again, in case the value did not change)
 
     frame_time: ClassVar[float] = 1.0 / 30.0  # seconds between animation frames while playing
+    play_once: ClassVar[bool] = False  # True: *play* runs the motion once and stops at its end (iterations, passes)
 
     def advance(self, dt: float) -> None:
-        """One animation frame, dt seconds on: by default the time moves on, wrapping round at 1."""
-        self.time_slider.value = (float(self.time_slider.value) + dt / self.duration) % 1.0
+        """One animation frame, dt seconds on: the time moves on, wrapping round at 1 (or, with play_once,
+        stopping there and unticking *play*)."""
+        t = float(self.time_slider.value) + dt / self.duration
+        if not self.play_once:
+            self.time_slider.value = t % 1.0
+            return
+        self.time_slider.value = min(t, 1.0)
+        if t >= 1.0:
+            self.playing.value = False
 
     def _start(self) -> None:
         """Start the animation thread (once) if *play* is ticked."""

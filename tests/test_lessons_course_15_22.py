@@ -16,13 +16,8 @@ from screwlab.lessons.course import l15_screw_systems as l15
 from screwlab.lessons.course import l19_grasping as l19
 from screwlab.lessons.course import l20_stewart_platform as l20
 from screwlab.lessons.course import l22_interpolation as l22
-
-SEEDS = range(12)
-
-
-def _draws(ex):
-    for seed in SEEDS:
-        yield ex.params(np.random.default_rng(seed))
+from tests.lesson_util import draws as _draws
+from tests.lesson_util import hat as _hat
 
 
 def _rank(rows) -> int:
@@ -41,14 +36,6 @@ def _rank(rows) -> int:
                 m[i] = [a - f * b for a, b in zip(m[i], m[rank])]
         rank, col = rank + 1, col + 1
     return rank
-
-
-def _hat(V):
-    w, v = V[:3], V[3:]
-    X = np.zeros((4, 4))
-    X[:3, :3] = [[0, -w[2], w[1]], [w[2], 0, -w[0]], [-w[1], w[0], 0]]
-    X[:3, 3] = v
-    return X
 
 
 def _power(V, forces, points) -> float:

@@ -14,6 +14,7 @@ import pytest
 from screwlab import viser_adapter
 from screwlab.lessons import catalog, conventions, mathtext
 from screwlab.lessons.course import __path__ as COURSE_PATH
+from tests.test_lessons import _values
 
 LESSONS = catalog.lessons()
 EXERCISES = [(cls, ex) for cls in LESSONS for ex in cls.exercises]
@@ -171,17 +172,6 @@ def _drawn_colours(scene, root: str) -> set[str]:
             for rgb in a.reshape(-1, a.shape[-1])[:, :3] if a.ndim > 1 else [a[:3]]:
                 out.add(colour_name(rgb))
     return out
-
-
-def _values(control):
-    if hasattr(control, "options"):
-        return list(control.options)
-    if isinstance(control.value, bool):
-        return [not control.value, control.value]
-    lo, hi = control.min, control.max
-    if lo is None or hi is None:
-        return [control.value - 1, control.value + 1]
-    return [lo, hi, control.value]
 
 
 @pytest.mark.parametrize("cls", LESSONS, ids=_ids)

@@ -14,23 +14,8 @@ from screwlab.lessons.course import l05_exponential as l5
 from screwlab.lessons.course import l06_poe as l6
 from screwlab.lessons.course import l07_adjoint as l7
 from screwlab.lessons.course import l09_jacobian as l9
-
-SEEDS = range(12)
-
-
-def _draws(ex):
-    for seed in SEEDS:
-        yield ex.params(np.random.default_rng(seed))
-
-
-def _skew(w):
-    return np.array([[0, -w[2], w[1]], [w[2], 0, -w[0]], [-w[1], w[0], 0]], dtype=float)
-
-
-def _twist_matrix(V):
-    X = np.zeros((4, 4))
-    X[:3, :3], X[:3, 3] = _skew(V[:3]), V[3:]
-    return X
+from tests.lesson_util import draws as _draws
+from tests.lesson_util import hat as _twist_matrix
 
 
 def _rot(w, theta):

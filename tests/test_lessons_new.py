@@ -11,31 +11,9 @@ import pytest
 from scipy.linalg import expm
 
 from screwlab.lessons.course import l08_lines_brackets as l8
-
-SEEDS = range(12)
-
-
-def _draws(ex):
-    for seed in SEEDS:
-        yield ex.params(np.random.default_rng(seed))
-
-
-def _skew(w):
-    return np.array([[0, -w[2], w[1]], [w[2], 0, -w[0]], [-w[1], w[0], 0]], dtype=float)
-
-
-def _hat(V):
-    X = np.zeros((4, 4))
-    X[:3, :3], X[:3, 3] = _skew(V[:3]), V[3:]
-    return X
-
-
-def _adjoint(T):
-    R, p = T[:3, :3], T[:3, 3]
-    A = np.zeros((6, 6))
-    A[:3, :3] = A[3:, 3:] = R
-    A[3:, :3] = _skew(p) @ R
-    return A
+from tests.lesson_util import adjoint as _adjoint
+from tests.lesson_util import draws as _draws
+from tests.lesson_util import hat as _hat
 
 
 def _common_normal(q1, s1, q2, s2):
@@ -314,6 +292,10 @@ def test_stepping_reveals_the_forward_then_the_backward_pass(server):
         assert seen[3] == ([True] * 3, [False, False, True])
         assert seen[-1] == ([True] * 3, [True] * 3)
         assert "inverse" in lesson.values.content  # the comparison at the end
+        lesson.playing.value = True  # (no thread without animate=True: advance is called by hand)
+        lesson.time_slider.value = 0.95
+        lesson.advance(5.0)
+        assert lesson.time_slider.value == 1.0 and not lesson.playing.value  # play runs the passes once
     finally:
         lesson.close()
 

@@ -11,6 +11,7 @@ import numpy as np
 
 import screwcore as sc
 from screwcore.robots.dh import DHTable
+from screwlab.lessons.latexfmt import vec
 
 Z = np.array([0.0, 0.0, 1.0])
 QUARTERS = (0.0, math.pi / 2, -math.pi / 2, math.pi)
@@ -79,6 +80,18 @@ def planar_3r(lengths) -> tuple[np.ndarray, np.ndarray]:
     M = np.eye(4)
     M[0, 3] = L.sum()
     return S, M
+
+
+def planar_3r_text(lengths, theta, screws: bool = False) -> str:
+    """The exercises' description of a planar 3R arm at θ (markdown with LaTeX), with its joint screws if asked."""
+    listed = ""
+    if screws:
+        S, _ = planar_3r(lengths)
+        listed = f": $S_1 = {vec(S[0])}$, $S_2 = {vec(S[1])}$, $S_3 = {vec(S[2])}$"
+    return (
+        f"A planar 3R arm with links $\\ell = {vec(lengths)}$ m (joints about $z$, stretched along $x$ at home"
+        f"{listed}; the tool frame at the end) stands at $\\theta = {angles_tex(theta)}$."
+    )
 
 
 def planar_3r_dh(lengths) -> DHTable:

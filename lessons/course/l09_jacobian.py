@@ -7,7 +7,7 @@ import numpy as np
 import screwcore as sc
 from screwcore import geometry
 from screwlab.lessons import params as rp
-from screwlab.lessons.course._kinematics import QUARTERS, UR5_SCALE, angles_tex, planar_3r
+from screwlab.lessons.course._kinematics import QUARTERS, UR5_SCALE, planar_3r, planar_3r_text
 from screwlab.lessons.exercise import Exercise
 from screwlab.lessons.latexfmt import TWIST, XYZ, mat, vec
 from screwlab.lessons.lesson import Lesson
@@ -30,12 +30,7 @@ def _arm_params(rng, rates: bool) -> dict:
 
 
 def _arm_text(p) -> str:
-    S, _ = planar_3r(p["L"])
-    return (
-        f"A planar 3R arm with links $\\ell = {vec(p['L'])}$ m (joints about $z$, stretched along $x$ at home: "
-        f"$S_1 = {vec(S[0])}$, $S_2 = {vec(S[1])}$, $S_3 = {vec(S[2])}$) stands at "
-        f"$\\theta = {angles_tex(p['theta'])}$."
-    )
+    return planar_3r_text(p["L"], p["theta"], screws=True)
 
 
 class JacobianColumn(Exercise):

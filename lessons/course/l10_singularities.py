@@ -10,7 +10,7 @@ import screwcore as sc
 from screwcore import geometry
 from screwcore.robots import singularity_report
 from screwlab.lessons import params as rp
-from screwlab.lessons.course._kinematics import QUARTERS, UR5_SCALE, angles_tex, planar_3r
+from screwlab.lessons.course._kinematics import QUARTERS, UR5_SCALE, angles_tex, planar_3r, planar_3r_text
 from screwlab.lessons.exercise import Exercise
 from screwlab.lessons.latexfmt import TWIST, num, vec
 from screwlab.lessons.lesson import Lesson
@@ -43,10 +43,7 @@ def _stretched(rng) -> dict:
 
 
 def _arm_text(p) -> str:
-    return (
-        f"A planar 3R arm with links $\\ell = {vec(p['L'])}$ m (joints about $z$, stretched along $x$ at home, the "
-        f"tool frame at the end) stands at $\\theta = {angles_tex(p['theta'])}$."
-    )
+    return planar_3r_text(p["L"], p["theta"], screws=False)
 
 
 class SelfMotion(Exercise):

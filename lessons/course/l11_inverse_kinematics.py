@@ -9,7 +9,7 @@ import numpy as np
 
 import screwcore as sc
 from screwlab.lessons import params as rp
-from screwlab.lessons.course._kinematics import QUARTERS, UR5_SCALE, angles_tex, planar_3r, translation
+from screwlab.lessons.course._kinematics import QUARTERS, UR5_SCALE, planar_3r, planar_3r_text, translation
 from screwlab.lessons.exercise import Exercise
 from screwlab.lessons.latexfmt import TWIST, mat, num, vec
 from screwlab.lessons.lesson import Lesson
@@ -82,12 +82,7 @@ def _planar_params(rng, singular_ok: bool = False) -> dict:
 
 
 def _arm_text(p) -> str:
-    S, _ = planar_3r(p["L"])
-    return (
-        f"A planar 3R arm with links $\\ell = {vec(p['L'])}$ m (joints about $z$, $S_1 = {vec(S[0])}$, "
-        f"$S_2 = {vec(S[1])}$, $S_3 = {vec(S[2])}$, stretched along $x$ at home, tool frame at the end) stands at "
-        f"$\\theta = {angles_tex(p['theta'])}$."
-    )
+    return planar_3r_text(p["L"], p["theta"], screws=True)
 
 
 class ErrorTwist(Exercise):
@@ -230,6 +225,7 @@ class InverseKinematics(Lesson):
     )
     needs = ("exponential", "jacobian", "singularities")
     exercises = (ErrorTwist(), NewtonStep(), NullSpaceRates())
+    play_once = True
     duration = ITERATIONS * 0.3
     camera = ((2.5, -4.5, 3.5), (1.0, 0.5, 0.5))
     text = r"""
@@ -384,13 +380,6 @@ The UR5 is drawn {scale}× enlarged.
         m = self.models[self.robot_choice.value]
         m["start"] = np.zeros(m["robot"].dof)
         self.time_slider.value = 0.0
-
-    def advance(self, dt: float) -> None:
-        """Play runs the iterations once and stops at the last (it does not wrap round)."""
-        t = min(1.0, float(self.time_slider.value) + dt / self.duration)
-        self.time_slider.value = t
-        if t >= 1.0:
-            self.playing.value = False
 
     def update(self):
         key = self.robot_choice.value

@@ -8,7 +8,7 @@ import numpy as np
 
 import screwcore as sc
 from screwlab.lessons import params as rp
-from screwlab.lessons.course._kinematics import QUARTERS, UR5_SCALE, angles_tex, planar_3r, translation
+from screwlab.lessons.course._kinematics import QUARTERS, UR5_SCALE, angles_tex, planar_3r, planar_3r_text, translation
 from screwlab.lessons.exercise import Exercise
 from screwlab.lessons.latexfmt import num, vec
 from screwlab.lessons.lesson import Lesson
@@ -27,10 +27,7 @@ def _arm(rng, turns=QUARTERS) -> dict:
 
 
 def _arm_text(p) -> str:
-    return (
-        f"A planar 3R arm with links $\\ell = {vec(p['L'])}$ m (joints about $z$, stretched along $x$ at home, "
-        f"the tool frame at the end) stands at $\\theta = {angles_tex(p['theta'])}$."
-    )
+    return planar_3r_text(p["L"], p["theta"], screws=False)
 
 
 class TipForceTorques(Exercise):

@@ -189,6 +189,7 @@ class NewtonEuler(Lesson):
     summary = "The forward pass carries twists and accelerations out, the backward pass carries wrenches back: τ."
     needs = ("lines-brackets", "rigid-body-dynamics", "chain-dynamics")
     exercises = (ForwardTerm(), BackwardTerm())
+    play_once = True
     duration = 13 * STEP_TIME  # the UR5's 2·6 + 1 steps; the planar arm's 7 take the same time
     camera = ((2.5, -6.5, 4.0), (0.8, 0.0, 1.6))
     text = r"""
@@ -302,13 +303,6 @@ that the joints hold; make the arm swing and the brackets appear. The UR5 is dra
     def step(self) -> None:
         k = self.current_step() + 1
         self.time_slider.value = min(1.0, (k + 0.5) / (self.steps() + 1)) if k <= self.steps() else 0.0
-
-    def advance(self, dt: float) -> None:
-        """Play runs the passes once and stops at the last step."""
-        t = min(1.0, float(self.time_slider.value) + dt / self.duration)
-        self.time_slider.value = t
-        if t >= 1.0:
-            self.playing.value = False
 
     def update(self):
         key = self.robot_choice.value
