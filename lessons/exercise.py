@@ -25,12 +25,12 @@ Params = dict[str, Any]
 class Feedback:
     """The verdict on one typed answer. `message` is trusted markdown with LaTeX (it never echoes
     the student's text beyond one quoted character); `wrong` lists flat indices of wrong components;
-    `mistake` names a recognised common mistake (a key of MISTAKES), or is empty."""
+    `kind` names a recognised common mistake (a key of MISTAKES), or is empty (a classroom groups answers by it)."""
 
     correct: bool
     message: str
     wrong: tuple[int, ...] = ()
-    mistake: str = ""
+    kind: str = ""
 
 
 # The common mistakes the checker recognises, each with its own sentence (markdown with LaTeX).
@@ -209,7 +209,7 @@ class Exercise:
         if got.shape != want.shape:
             message = f"Expected {describe_shape(want.shape)}, got {describe_shape(got.shape)}."
             if got.ndim == 2 and got.shape == want.shape[::-1]:
-                return Feedback(False, message + " " + MISTAKES["transposed"], mistake="transposed")
+                return Feedback(False, message + " " + MISTAKES["transposed"], kind="transposed")
             return Feedback(False, message)
         ok = self._close(got, want)
         if ok.all():

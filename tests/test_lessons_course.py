@@ -86,7 +86,7 @@ def test_chasles_translation_axis_is_the_unit_displacement():
     for p in _draws(ex):
         d = p["p"]
         np.testing.assert_allclose(ex.answer(p), d / math.sqrt(d @ d), atol=1e-12)
-        assert ex.check(typed(d), p).mistake == "not-unit"
+        assert ex.check(typed(d), p).kind == "not-unit"
 
 
 def test_chasles_scene_screw_carries_T0_to_T1():

@@ -54,7 +54,7 @@ def test_each_common_mistake_gets_its_own_sentence(value, attrs, typed_text, mis
     ex = _exercise(value, **attrs)
     assert ex.check(typed(value, 12), {}).correct
     fb = ex.check(typed_text, {})
-    assert not fb.correct and fb.mistake == mistake, fb
+    assert not fb.correct and fb.kind == mistake, fb
     sentence = MISTAKES[mistake].split("{names}")[-1]
     assert sentence in fb.message
 
@@ -70,16 +70,16 @@ def test_the_sentences_are_all_different_and_render():
 def test_an_infinite_pitch_has_no_sign():
     ex = _exercise(math.inf, unsigned_infinity=True)
     assert ex.check("inf", {}).correct and ex.check("-inf", {}).correct and ex.check("∞", {}).correct
-    assert ex.check("1e9", {}).mistake == "want-infinity"
+    assert ex.check("1e9", {}).kind == "want-infinity"
 
 
 def test_a_plain_wrong_answer_names_components_and_no_mistake():
     ex = _exercise(V, labels=TWIST)
     fb = ex.check("(0, 0, 3, 0, -6, 2)", {})
-    assert fb.mistake == "" and "$v_z$" in fb.message and fb.wrong == (5,)
+    assert fb.kind == "" and "$v_z$" in fb.message and fb.wrong == (5,)
     # a symmetric matrix's transpose is itself: nothing to say about transposing
     fb = _exercise(np.eye(2), **{}).check("[1 0; 0 2]", {})
-    assert fb.mistake == ""
+    assert fb.kind == ""
 
 
 def test_mistakes_never_accept_a_wrong_answer_nor_reveal_values():
