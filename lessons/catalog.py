@@ -7,6 +7,7 @@ import pkgutil
 import re
 from functools import lru_cache
 
+from . import mathtext
 from .lesson import Lesson
 
 
@@ -95,3 +96,9 @@ def needs_line(cls: type[Lesson]) -> str:
         return ""
     listed = parts[0] if len(parts) == 1 else ", ".join(parts[:-1]) + " and " + parts[-1]
     return f"**You need:** {listed}."
+
+
+def render(markdown: str) -> str:
+    """Trusted lesson markdown (a text, a prompt, a solution, feedback) as the browser gets it: references
+    numbered, LaTeX as MathML. Never for student input."""
+    return mathtext.render(expand(markdown))

@@ -14,13 +14,13 @@ from pathlib import Path
 
 import viser
 
-from . import catalog, mathtext
+from . import catalog
 
 NOTE = "View-only export: the controls and exercises need the live app"
 
 
 def _banner(cls) -> str:
-    text = mathtext.render(catalog.expand(catalog.needs_line(cls) + "\n\n" + cls.text))  # trusted lesson text
+    text = catalog.render(catalog.needs_line(cls) + "\n\n" + cls.text)  # trusted lesson text
     return (
         '<div id="screwlab-export-banner" style="position:fixed;top:0;left:0;right:0;z-index:10000;'
         "background:#fff8e1;border-bottom:1px solid #e0c060;padding:6px 12px;font:14px sans-serif;"

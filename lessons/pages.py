@@ -12,7 +12,7 @@ import numpy as np
 from screwlab.learners import markdown_text
 from screwlab.page import Page, register_page
 
-from . import catalog, conventions, mathtext, progress
+from . import catalog, conventions, progress
 from .exercise import Exercise
 from .lesson import Lesson
 
@@ -20,7 +20,7 @@ from .lesson import Lesson
 def _safe(markdown_with_latex: str) -> str:
     """Render trusted markdown+LaTeX (lesson text, prompts, feedback built from our own strings), with the
     `{lesson:ID}` references numbered."""
-    return mathtext.render(catalog.expand(markdown_with_latex))
+    return catalog.render(markdown_with_latex)
 
 
 @register_page

@@ -9,7 +9,7 @@ import numpy as np
 
 from screwlab.extensions import Question, Verdict, register_questions
 
-from . import catalog, mathtext
+from . import catalog
 
 
 @lru_cache(maxsize=512)
@@ -23,16 +23,16 @@ def _question(lesson_id: str, index: int) -> Question:
 
     def pose(seed: int) -> tuple[str, str]:
         ex, p = _params(lesson_id, index, seed)
-        return mathtext.render(ex.prompt(p)), mathtext.render(f"Type {ex.expected(p)}.")
+        return catalog.render(ex.prompt(p)), catalog.render(f"Type {ex.expected(p)}.")
 
     def check(text: str, seed: int) -> Verdict:
         ex, p = _params(lesson_id, index, seed)
         fb = ex.check(text, p)
-        return Verdict(fb.correct, mathtext.render(fb.message), getattr(fb, "kind", "") or "")
+        return Verdict(fb.correct, catalog.render(fb.message), fb.kind)
 
     def solution(seed: int) -> str:
         ex, p = _params(lesson_id, index, seed)
-        return mathtext.render("**Solution.** " + ex.solution(p))
+        return catalog.render("**Solution.** " + ex.solution(p))
 
     return Question(f"{lesson_id}/{exercise.key}", exercise.title, pose, check, solution)
 
