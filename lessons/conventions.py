@@ -35,7 +35,12 @@ SYMBOLS: tuple[tuple[str, str, tuple[tuple[str, str, str], ...]], ...] = (
             (r"\hat\omega,\ \hat s", "the unit direction of a screw axis", "twists"),
             (r"h", "the pitch of a screw: m/rad for a twist, m for a wrench", "chasles"),
             (r"\theta,\ \dot\theta,\ \ddot\theta", "an angle (rad); joint angles, rates, accelerations", "chasles"),
-            (r"d", "the slide of a screw motion along its axis (m)", "chasles"),
+            (
+                r"d",
+                "a distance along a screw's axis or across to another axis: the slide of a screw motion, the "
+                "distance between two axes along their common normal (m)",
+                "chasles",
+            ),
             (
                 r"S,\ S\theta",
                 "a unit screw ($\\omega$ of length 1, or $\\omega = 0$ and $v$ of length 1); exponential coordinates",
