@@ -1,5 +1,6 @@
-"""Lessons 5–8 (exponential, POE, adjoint, Jacobian): answers checked against independent derivations
-(scipy rotations and matrix exponentials, planar trigonometry, finite differences), not screwcore's formulas."""
+"""Lessons 5, 6, 7 and 9 (exponential and logarithm, POE, adjoint, Jacobian): answers checked against independent
+derivations (scipy rotations and matrix exponentials, planar trigonometry, finite differences), not screwcore's
+formulas."""
 
 from __future__ import annotations
 
@@ -12,24 +13,9 @@ from scipy.spatial.transform import Rotation
 from screwlab.lessons.course import l05_exponential as l5
 from screwlab.lessons.course import l06_poe as l6
 from screwlab.lessons.course import l07_adjoint as l7
-from screwlab.lessons.course import l08_jacobian as l8
-
-SEEDS = range(12)
-
-
-def _draws(ex):
-    for seed in SEEDS:
-        yield ex.params(np.random.default_rng(seed))
-
-
-def _skew(w):
-    return np.array([[0, -w[2], w[1]], [w[2], 0, -w[0]], [-w[1], w[0], 0]], dtype=float)
-
-
-def _twist_matrix(V):
-    X = np.zeros((4, 4))
-    X[:3, :3], X[:3, 3] = _skew(V[:3]), V[3:]
-    return X
+from screwlab.lessons.course import l09_jacobian as l9
+from tests.lesson_util import draws as _draws
+from tests.lesson_util import hat as _twist_matrix
 
 
 def _rot(w, theta):
@@ -132,14 +118,14 @@ def _vee(X):
 
 def test_jacobian_answers_match_finite_differences():
     dt = 1e-6
-    for p in _draws(l8.TwistFromRates()):
+    for p in _draws(l9.TwistFromRates()):
         L, th, rates = p["L"], p["theta"], p["rates"]
         dT = (_planar_T(L, th + dt * rates) - _planar_T(L, th - dt * rates)) / (2 * dt)
         V_s = _vee(dT @ np.linalg.inv(_planar_T(L, th)))
-        np.testing.assert_allclose(l8.TwistFromRates().answer(p), V_s, atol=1e-6)
+        np.testing.assert_allclose(l9.TwistFromRates().answer(p), V_s, atol=1e-6)
         tool_rate = (_planar(L, th + dt * rates)[1] - _planar(L, th - dt * rates)[1]) / (2 * dt)
-        np.testing.assert_allclose(l8.ToolVelocity().answer(p), tool_rate, atol=1e-6)
-    ex = l8.JacobianColumn()
+        np.testing.assert_allclose(l9.ToolVelocity().answer(p), tool_rate, atol=1e-6)
+    ex = l9.JacobianColumn()
     for p in _draws(ex):
         q = _planar(p["L"], p["theta"])[0][p["joint"] - 1]  # the joint's current position
         np.testing.assert_allclose(ex.answer(p), [0, 0, 1, q[1], -q[0], 0], atol=1e-12)
@@ -147,5 +133,21 @@ def test_jacobian_answers_match_finite_differences():
 
 def test_the_worked_example_of_lesson_8():
     p = {"L": np.ones(3), "theta": np.array([0, math.pi / 2, 0]), "rates": np.array([0.0, 0.0, 1.0])}
-    np.testing.assert_allclose(l8.TwistFromRates().answer(p), [0, 0, 1, 1, -1, 0], atol=1e-12)
-    np.testing.assert_allclose(l8.ToolVelocity().answer(p), [-1, 0, 0], atol=1e-12)
+    np.testing.assert_allclose(l9.TwistFromRates().answer(p), [0, 0, 1, 1, -1, 0], atol=1e-12)
+    np.testing.assert_allclose(l9.ToolVelocity().answer(p), [-1, 0, 0], atol=1e-12)
+
+
+def test_the_logarithm_exercises_moved_from_lesson_1_reproduce_the_generating_screw():
+    """θ, d and q are the numbers the pose was made from; Sθ exponentiates back (scipy's expm, not screwcore)."""
+    from scipy.linalg import expm
+
+    for p in _draws(l5.AngleAndSlide()):
+        np.testing.assert_allclose(l5.AngleAndSlide().answer(p), [p["angle"], p["slide"]], atol=1e-9)
+        np.testing.assert_allclose(l5.ChaslesAxisPoint().answer(p), p["q"], atol=1e-9)
+    ex = l5.ExponentialCoordinates()
+    for p in _draws(ex):
+        St = ex.answer(p)
+        np.testing.assert_allclose(
+            expm(_twist_matrix(St)), l5.screw_pose(p["s"], p["q"], p["angle"], p["slide"]), atol=1e-9
+        )
+        assert 0 < np.linalg.norm(St[:3]) <= math.pi + 1e-12

@@ -41,6 +41,33 @@ from screwlab.lessons.latexfmt import TWIST, typed
         ("[1 2; 3 4]", [[1.0, 2.0], [3.0, 4.0]]),
         ("[1 2; 3 4;]", [[1.0, 2.0], [3.0, 4.0]]),
         ("[1, 2]; [3, 4]", [[1.0, 2.0], [3.0, 4.0]]),
+        # arithmetic (issue 17): + − × ÷, sqrt, pi, deg
+        ("sqrt(2)/2", math.sqrt(2) / 2),
+        ("2*pi/3", 2 * math.pi / 3),
+        ("60 deg", math.pi / 3),
+        ("60°", math.pi / 3),
+        ("-90deg", -math.pi / 2),
+        ("1/3", 1 / 3),
+        ("1+2", 3.0),
+        ("1 - 2", -1.0),
+        ("2 × 3 ÷ 4", 1.5),
+        ("2·3", 6.0),
+        ("(1 + 2)/3", 1.0),
+        ("-sqrt(3)/2", -math.sqrt(3) / 2),
+        ("1/sqrt(2)", 1 / math.sqrt(2)),
+        ("3sqrt(2)", 3 * math.sqrt(2)),
+        ("√(4)", 2.0),
+        ("1.2 rad", 1.2),
+        ("30 + 30 deg", math.pi / 3),  # the unit applies to the whole entry
+        ("2*inf", math.inf),
+        ("1 -2", [1.0, -2.0]),  # a space before a sign starts a new entry (as in MATLAB)
+        ("1 - 2 3", [-1.0, 3.0]),
+        ("(sqrt(2)/2, -sqrt(2)/2, 0)", [math.sqrt(2) / 2, -math.sqrt(2) / 2, 0.0]),
+        ("0 pi/2 0", [0.0, math.pi / 2, 0.0]),
+        ("(90 deg, 0 deg, -45 deg)", [math.pi / 2, 0.0, -math.pi / 4]),
+        ("[1/2 0; 0 1/3]", [[0.5, 0.0], [0.0, 1 / 3]]),
+        ("(0)", [0.0]),
+        ("0", 0.0),
     ],
 )
 def test_accepts(text, expected):
@@ -53,11 +80,21 @@ def test_accepts(text, expected):
         ("__import__('os')", "unexpected `_` at position 1"),
         ("exec('1')", "unexpected `e`"),
         ("os.system('ls')", "unexpected `o`"),
-        ("1+2", "after a number"),
-        ("2/3", "after a number"),
-        ("2*3", "after a number"),
-        ("1 - 2", "unexpected `-`"),
         ("nan", "unexpected `n`"),
+        ("sin(1)", "the only words are pi, inf, sqrt and deg"),
+        ("2^3", "powers"),
+        ("sqrt 2", "needs brackets"),
+        ("sqrt(-1)", "negative"),
+        ("sqrt(1, 2)", "takes one number"),
+        ("inf - inf", "not a number"),
+        ("1/0", "division by zero"),
+        ("(1, 2) + 1", "not to a whole vector"),
+        ("(1, 2) deg", "applies to one number"),
+        ("deg", "needs a number before it"),
+        ("2 *", "missing at the end"),
+        ("* 2", "a number is missing"),
+        ("1(2)", "separate entries by commas or spaces"),
+        ("1.2.3", "separate entries"),
         ("x", "unexpected `x`"),
         ("", "empty answer"),
         ("   ", "empty answer"),
@@ -71,7 +108,8 @@ def test_accepts(text, expected):
         ("[1, [2, 3]]", "mixing numbers and rows"),
         ("[[[1, 2]], [[3, 4]]]", "nested"),
         ("pi/0", "division by zero"),
-        ("1e", "after a number"),
+        ("1e", "the exponent at position 2 needs digits"),
+        (".", "a lone `.`"),
         ("<b>1</b>", "unexpected `<`"),
         ("1`2", "a backtick"),
     ],
@@ -175,3 +213,14 @@ def test_mathtext_refuses_bad_latex():
     with pytest.raises(mathtext.MathError):
         mathtext.render(r"a matrix $\begin{bmatrix} [1 \\ 2 \end{bmatrix}$")
     assert "<math" in mathtext.render(r"$\begin{bmatrix} \lbrack 1 \\ 2 \end{bmatrix}$")
+
+
+def test_a_row_of_display_equations_is_set_one_per_line():
+    tex = r"a = 1, \qquad \begin{bmatrix} b \qquad c \end{bmatrix} = \text{x \qquad y}, \qquad \qquadish"
+    assert mathtext.display_parts(tex) == [
+        r"a = 1,",
+        r"\begin{bmatrix} b \qquad c \end{bmatrix} = \text{x \qquad y},",
+        r"\qquadish",
+    ]
+    html = mathtext.render(r"$$x \qquad y$$")
+    assert html.count('display="block"') == 2 and html.count("overflow-x:auto") == 2
