@@ -177,31 +177,87 @@ def _wrench(sub) -> None:
 
 
 def _robot(sub) -> None:
-    p = sub.add_parser("robot", help="the robot view: joint sliders, joint screws, Jacobian, manipulability")
+    p = sub.add_parser(
+        "robot",
+        help="the robot view: joint sliders, joint screws, Jacobian, manipulability",
+        description="Open a robot (a shipped name, example:NAME, or a screw list, DH table, URDF, xacro or "
+        "MJCF file) in the robot view; or check it, compare it with another model, or export its screws.",
+    )
     p.add_argument("robot", nargs="?", default="ur5", help="a shipped robot name (e.g. ur5, planar_3r) or a file path")
     p.add_argument(
-        "--check", action="store_true", help="print the screw lint findings (exit 1 on errors, 2 on load errors)"
+        "--check",
+        action="store_true",
+        help="print the screw lint findings (exit 1 on errors, 2 on load errors); with --compare, print the "
+        "comparison and exit 1 when the models differ beyond --tol",
     )
-    p.add_argument("--base-link", help="URDF: the chain's base link (default: the root)")
-    p.add_argument("--tip-link", help="URDF: the chain's tip link (default: the end of the longest chain)")
+    p.add_argument(
+        "--base", "--base-link", dest="base", metavar="LINK", help="the chain's base link (default: the root)"
+    )
+    p.add_argument(
+        "--tip", "--tip-link", dest="tip", metavar="LINK", help="the chain's tip link (default: the arm's flange)"
+    )
+    p.add_argument(
+        "--xacro-arg",
+        action="append",
+        default=[],
+        metavar="NAME:=VALUE",
+        help="a xacro substitution argument (repeatable)",
+    )
+    p.add_argument("--compare", metavar="B", help="a second model of the same robot to compare with")
+    p.add_argument("--tol", type=float, default=None, metavar="T", help="--compare: tolerance (rad, m; default 1e-6)")
+    p.add_argument("--export-screws", metavar="OUT", help="write the chain as a screw list (.yaml or .json) and exit")
     add_serving_options(p, False)
     p.set_defaults(run=_run_robot)
 
 
-def _run_robot(args) -> int:
+def _load(what: str, **kwargs):
+    """(robot, None), or (None, exit status 2) after one line on stderr."""
     import screwcore as sc
 
-    if args.check:
+    try:
+        return sc.load_robot(what, **kwargs), None
+    except Exception as exc:  # a RobotFileError normally; anything else is still one line, not a traceback
+        msg = " ".join(str(exc).split()) or type(exc).__name__
+        print(f"screwlab: cannot load robot {what!r}: {msg}", file=sys.stderr)
+        return None, 2
+
+
+def _run_robot(args) -> int:
+    from screwcore.robots.xacro_files import parse_arg
+
+    try:
+        xacro_args = dict(parse_arg(a) for a in args.xacro_arg)
+    except ValueError as exc:
+        print(f"screwlab: {exc}", file=sys.stderr)
+        return 2
+    chain = {"base_link": args.base, "tip_link": args.tip, "xacro_args": xacro_args or None}
+    if args.check and not args.compare and not args.export_screws:
         from .robot_check import check_robot
 
-        return check_robot(args.robot, args.base_link, args.tip_link)
-    try:
-        robot = sc.load_robot(args.robot, base_link=args.base_link, tip_link=args.tip_link)
-    except (ValueError, OSError) as exc:
-        msg = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
-        print(f"screwlab: cannot load robot {args.robot!r}: {msg}", file=sys.stderr)
-        return 2
-    return serve(args, "robot", {"robot": robot})
+        return check_robot(args.robot, args.base, args.tip, xacro_args=xacro_args or None)
+    robot, status = _load(args.robot, **chain)
+    if robot is None:
+        return status
+    if args.export_screws:
+        from screwcore.robots.export import export_screws
+
+        try:
+            out = export_screws(robot, args.export_screws)
+        except (ValueError, OSError) as exc:
+            print(f"screwlab: cannot export {robot.name!r}: {exc}", file=sys.stderr)
+            return 2
+        print(f"screwlab: wrote {out}: {robot.name}, {robot.dof} joint screws")
+        return 0
+    other = None
+    if args.compare:
+        other, status = _load(args.compare)
+        if other is None:
+            return status
+        if args.check:
+            from .robot_check import compare_check
+
+            return compare_check(robot, other, tol=args.tol)
+    return serve(args, "robot", {"robot": robot, "compare": other})
 
 
 def _classroom(sub) -> None:

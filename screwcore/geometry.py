@@ -194,3 +194,76 @@ def to_frame(T, points) -> np.ndarray:
     T = as_array(T, "T", (4, 4))
     p = as_array(points, "points", (3,))
     return np.einsum("ji,...j->...i", T[:3, :3], p - T[:3, 3])
+
+
+def line_angle(d1, d2) -> np.ndarray:
+    """The angle (rad, in [0, π]) between directions d1 and d2 (..., 3): atan2(|d1 × d2|, d1 · d2)."""
+    a = as_array(d1, "d1", (3,))
+    b = as_array(d2, "d2", (3,))
+    return np.arctan2(np.linalg.norm(_cross(a, b), axis=-1), np.sum(a * b, axis=-1))
+
+
+def line_distance(p1, d1, p2, d2) -> np.ndarray:
+    """The distance between the line through p1 along d1 and the line through p2 along d2 (..., 3):
+    |(p2 − p1) · n̂| with n = d1 × d2, or |(p2 − p1) × d̂1| for parallel lines (|n̂| < 1e-12)."""
+    p1, d1 = as_array(p1, "p1", (3,)), _unit(as_array(d1, "d1", (3,)), "d1")
+    p2, d2 = as_array(p2, "p2", (3,)), _unit(as_array(d2, "d2", (3,)), "d2")
+    r = p2 - p1
+    n = _cross(d1, d2)
+    s = np.linalg.norm(n, axis=-1)
+    parallel = s < 1e-12
+    skew = np.abs(np.sum(r * n, axis=-1)) / np.where(parallel, 1.0, s)
+    return np.where(parallel, np.linalg.norm(_cross(r, d1), axis=-1), skew)
+
+
+def clip_line(point, direction, lo, hi, *, min_length: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+    """(a, b): the part of the line through `point` along `direction` inside the box lo ≤ x ≤ hi (slab
+    clipping). A line that misses the box, or whose part inside is shorter than min_length, gives the
+    min_length segment centred on its point nearest the box's centre."""
+    p = np.asarray(as_array(point, "point", (3,)), dtype=float).reshape(3)
+    d = _unit(np.asarray(as_array(direction, "direction", (3,)), dtype=float).reshape(3), "direction")
+    lo, hi = np.asarray(lo, dtype=float).reshape(3), np.asarray(hi, dtype=float).reshape(3)
+    t0, t1 = -np.inf, np.inf
+    for k in range(3):
+        if abs(d[k]) < 1e-15:
+            if not lo[k] <= p[k] <= hi[k]:
+                t0, t1 = 1.0, 0.0  # parallel to this slab and outside it
+                break
+            continue
+        a, b = (lo[k] - p[k]) / d[k], (hi[k] - p[k]) / d[k]
+        t0, t1 = max(t0, min(a, b)), min(t1, max(a, b))
+    if t1 - t0 >= min_length and np.isfinite(t1 - t0):
+        return p + t0 * d, p + t1 * d
+    c = nearest_axis_point(p, d, (lo + hi) / 2)
+    return c - d * (min_length / 2), c + d * (min_length / 2)
+
+
+def bounding_box(points) -> tuple[np.ndarray, np.ndarray]:
+    """(lo, hi) (3,): the axis-aligned box of points (..., 3)."""
+    pts = np.asarray(as_array(points, "points", (3,)), dtype=float).reshape(-1, 3)
+    if not len(pts):
+        raise ValueError("bounding_box needs at least one point")
+    return pts.min(axis=0), pts.max(axis=0)
+
+
+def frame_view(lo, hi, fov: float, aspect: float = 1.0, direction=(1.0, -1.0, 0.75), margin: float = 1.05):
+    """(position, look_at): a camera at look_at + D·d̂ looking at the centre of the box lo..hi (3,), up +z,
+    with a vertical field of view `fov` (rad) on a picture `aspect` = width / height wide, at the smallest
+    distance D that shows every corner of the box (then × margin). With the camera's right r̂, up û and
+    forward f̂ = −d̂, a corner at offset p from the centre is seen when |p·r̂| ≤ (D + p·f̂) tan(fov_h / 2) and
+    |p·û| ≤ (D + p·f̂) tan(fov / 2)."""
+    lo, hi = np.asarray(lo, dtype=float).reshape(3), np.asarray(hi, dtype=float).reshape(3)
+    d = _unit(np.asarray(direction, dtype=float).reshape(3), "direction")
+    if not (0 < fov < math.pi) or not aspect > 0:
+        raise ValueError(f"fov must be in (0, π) and aspect > 0, got {fov!r} and {aspect!r}")
+    f = -d
+    right = np.cross(f, [0.0, 0.0, 1.0])
+    right = right / np.linalg.norm(right) if np.linalg.norm(right) > 1e-9 else np.array([1.0, 0.0, 0.0])
+    up = np.cross(right, f)
+    centre = (lo + hi) / 2
+    corners = np.array([[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])]) - centre
+    tv = math.tan(fov / 2)
+    th = tv * aspect
+    need = np.maximum(np.abs(corners @ right) / th, np.abs(corners @ up) / tv) - corners @ f
+    distance = max(float(need.max()), 1e-3) * margin
+    return centre + distance * d, centre

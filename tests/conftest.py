@@ -121,3 +121,17 @@ def browser_tab(app):
     wait_for(lambda: app.page(client))
     yield browser, client
     browser.close()
+
+
+@pytest.fixture
+def tab(browser_tab):
+    """The ClientHandle of browser_tab."""
+    return browser_tab[1]
+
+
+@pytest.fixture
+def notes(tab, monkeypatch):
+    """The tab's notifications, except the 'Loading …' ones shown while a file loads."""
+    got = []
+    monkeypatch.setattr(tab, "add_notification", lambda **kw: None if kw.get("loading") else got.append(kw))
+    return got

@@ -26,19 +26,6 @@ PANDA = sc.shipped_robots()["panda"]
 TOL = 1e-5  # scene arrays are float32
 
 
-@pytest.fixture
-def tab(browser_tab):
-    return browser_tab[1]
-
-
-@pytest.fixture
-def notes(tab, monkeypatch):
-    """The tab's notifications, except the 'Loading …' ones shown while a file loads."""
-    got = []
-    monkeypatch.setattr(tab, "add_notification", lambda **kw: None if kw.get("loading") else got.append(kw))
-    return got
-
-
 def node(client, page, *parts):
     h = client.scene.get_handle_by_name(page.name(*parts))
     assert h is not None, f"no node {page.name(*parts)}"
@@ -64,8 +51,9 @@ def label_vector(label: str, key: str) -> np.ndarray:
 
 
 def check_axes(client, page, points, directions, names) -> None:
-    """Each drawn joint line passes through points[i] along ±directions[i]; its label names the joint, and
-    its ω and q: ω along the line, q on it."""
+    """Each drawn joint line passes through points[i] along ±directions[i]; its full label (labels: full)
+    names the joint, and its ω and q: ω along the line, q on it."""
+    page.joint_table_part.labels.value = "full"
     drawn = drawn_screws(client, page.chain)
     for i, (a, b) in enumerate(drawn.lines):
         d = (b - a) / np.linalg.norm(b - a)
@@ -148,6 +136,7 @@ def test_body_labels_give_omega_in_the_end_effector_frame(app, tab):
     p = app.open(tab, "robot", robot="ur5")
     theta = set_theta(p, [0.3, -0.7, 1.1, 0.2, -0.4, 0.9])
     p.screw_frame.value = "body"
+    p.joint_table_part.labels.value = "full"
     T = sc.fk_space(UR5_M, UR5_S, theta)
     J = sc.jacobian_space(UR5_S, theta)
     labels = drawn_screws(tab, p.chain).labels

@@ -50,11 +50,6 @@ def line_distance(a, b, p) -> float:
     return float(np.linalg.norm(r - np.dot(r, d) * d))
 
 
-@pytest.fixture
-def tab(browser_tab):
-    return browser_tab[1]
-
-
 def node(client, page, *parts):
     h = client.scene.get_handle_by_name(page.name(*parts))
     assert h is not None, f"no node {page.name(*parts)}"
@@ -263,6 +258,7 @@ def test_ur5_end_effector_frame_and_joint_axes(app, tab, seed):
         "wrist_2",
         "wrist_3",
     ]
+    p.joint_table_part.labels.value = "full"
     theta = set_theta(p, np.random.default_rng(seed).uniform(-2.5, 2.5, 6))
     T = sc.fk_space(UR5_M, UR5_S, theta)
     ee = world_pose(tab, p.chain.ee.frame.name)  # the end-effector frame as the browser composes it
@@ -298,6 +294,8 @@ def test_body_mode_labels_the_same_lines_as_the_columns_of_J_b(app, tab):
 
 def test_joint_slider_changes_exactly_the_dependent_nodes(app, tab):
     p = app.open(tab, "robot", robot="ur5")
+    p.joint_table_part.labels.value = "full"  # every label shows its screw's ω and q
+    p.show_field.value = True
     set_theta(p, [0.3, -0.7, 1.1, 0.2, -0.4, 0.9])
     before = snapshot(tab)
     p.joint_sliders[2].value = 0.5  # the elbow: columns 4–6 of J_s move, columns 1–3 don't
@@ -312,7 +310,9 @@ def test_joint_slider_changes_exactly_the_dependent_nodes(app, tab):
         p.name("twist_axis", "label0"),
         p.name("field", "arrows"),
     }
-    assert got == expected
+    assert (
+        got - {p.name("twist_axis", "lines")} == expected
+    )  # the axis is cut to the robot's box: its length may change
 
 
 def test_planar_3r_singular_at_home_and_ellipsoid(app, tab):
@@ -337,6 +337,7 @@ def test_planar_3r_singular_at_home_and_ellipsoid(app, tab):
 
 def test_zero_rates_hide_the_twist_and_field(app, tab):
     p = app.open(tab, "robot", robot="planar_3r")
+    p.show_field.value = True
     for s in p.rate_sliders:
         s.value = 0.0
     assert not node(tab, p, "field").visible and not node(tab, p, "twist_axis").visible
@@ -362,8 +363,9 @@ def test_prismatic_joint_robot(app, tab, tmp_path):
     assert [type(h).__name__ for h in kinds] == ["CylinderHandle", "BoxHandle"]  # revolute disc, prismatic box
     p.joint_sliders[1].value = 0.4
     assert np.allclose(world_pose(tab, p.chain.ee.frame.name)[:3, 3], [1.4, 0, 0], atol=TOL)
+    p.joint_table_part.rows[1].value = True  # the slide's row: its label in full
     drawn = drawn_screws(tab, p.chain)
-    assert "h = ∞" in drawn.labels[1]
+    assert "h = ∞" in drawn.labels[1] and drawn.labels[0] == "turn"
     d = drawn.arrows[1, 1] - drawn.arrows[1, 0]
     assert np.allclose(d / np.linalg.norm(d), [1, 0, 0], atol=TOL)
     # the box rides on the slide: it sits at the origin of the slide's link frame at θ

@@ -32,6 +32,7 @@ pytestmark = pytest.mark.browser
 SHOTS = ROOT / "docs" / "screenshots"
 MOVE = 0.06  # how far the key presses move the joint (rad or m)
 MAX_PRESSES = 8
+SAMPLE_W = 320  # the screenshot is read at about this width
 LOCAL = ("http://127.0.0.1:", "ws://127.0.0.1:", "data:", "blob:")
 
 SLIDERS_JS = """
@@ -222,3 +223,31 @@ def test_exported_lesson_renders_from_file(browser, tmp_path):
     outside = watch.outside(("file://", "data:", "blob:"))
     assert not outside, f"the exported page requested {outside}"
     page.context.close()
+
+
+def test_robot_view_screenshot_button_saves_the_3d_view_as_png(browser):
+    """The Screenshot (PNG) button: the server asks this tab for a render of its 3-D view and sends it back
+    as a download; the file is a PNG of the view's size that is not blank."""
+    from test_app_robot_view import decode_png
+
+    with serving("robot", "panda") as (url, proc):
+        page, watch = new_page(browser)
+        page.goto(url)
+        page.wait_for_selector('[role="slider"]', timeout=120_000)
+        wait_stable(page)
+        close_notifications(page)
+        size = page.evaluate(
+            "() => { const c = window.__screwlabGL.filter((c) => c.isConnected)[0];"
+            " return [c.clientWidth, c.clientHeight]; }"
+        )
+        with page.expect_download(timeout=120_000) as got:
+            page.locator("button", has_text="Screenshot (PNG)").click()
+        download = got.value
+        assert download.suggested_filename.endswith(".png")
+        image = decode_png(open(download.path(), "rb").read())
+        assert abs(image.shape[1] - size[0]) <= 2 and abs(image.shape[0] - size[1]) <= 2, (image.shape, size)
+        step = max(1, image.shape[1] // SAMPLE_W)
+        assert blank_reason(image[::step, ::step, :3]) is None
+        close_notifications(page)  # no error toast
+        assert proc.poll() is None and not watch.errors, watch.errors
+        page.context.close()

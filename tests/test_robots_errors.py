@@ -177,8 +177,8 @@ def test_tip_not_below_base():
     assert_one_line_error(exc, path, ["tip_link 'finger' is not below base_link 'hand'"])
 
 
-def test_base_and_tip_only_for_urdf():
-    with pytest.raises(sc.RobotFileError, match="URDF files only"):
+def test_base_and_tip_only_for_trees_of_links():
+    with pytest.raises(sc.RobotFileError, match="URDF, xacro and MJCF files only"):
         sc.load_robot("ur5", tip_link="x")
 
 

@@ -235,7 +235,8 @@ def test_robot_from_screws_is_the_screw_list_a_file_would_give(tmp_path):
         (ARM3, {"tip_link": "spacer1"}, ["shoulder"]),
         (DATA / "prismatic.urdf", {}, ["turn", "slide", "twist"]),
         (DATA / "prismatic.urdf", {"tip_link": "finger"}, ["turn", "slide"]),
-        (DATA / "mimic.urdf", {}, ["arm_joint", "finger1_joint"]),
+        (DATA / "mimic.urdf", {}, ["arm_joint"]),  # the default chain stops before the gripper (chains.py)
+        (DATA / "mimic.urdf", {"tip_link": "finger1"}, ["arm_joint", "finger1_joint"]),
         (DATA / "floating.urdf", {"base_link": "body"}, ["arm_joint"]),
     ],
 )

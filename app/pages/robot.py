@@ -17,14 +17,26 @@ import numpy as np
 import screwcore as sc
 from screwcore import geometry
 from screwcore.robots.configuration import Configuration, configuration
+from screwcore.robots.extent import bounds
 
 from .. import viser_adapter
 from ..page import Page, register_page
-from ..panels.robot_debug import JacobianPart, LintPart, MeshesPart, ReferencePart, RobotMenuPart, ScrewEditorPart
+from ..panels.robot_debug import (
+    ChainPart,
+    ComparePart,
+    JacobianPart,
+    LintPart,
+    MeshesPart,
+    ReferencePart,
+    RobotMenuPart,
+    ScrewEditorPart,
+)
+from ..panels.robot_view import JointTablePart, ViewPart
 from ..primitives import ChainView, MovingScrewAxisView, VelocityFieldView, formatting
 from ..primitives.chain import robot_size
 
 DEFAULT_RANGE = {"revolute": math.pi, "prismatic": 1.0}  # slider half-range for an unlimited joint
+AXIS_MARGIN = 0.3  # V_s's axis is drawn inside the robot's box grown by this fraction of robot_size
 
 
 def slider_limits(robot: sc.Robot, i: int) -> tuple[float, float]:
@@ -38,11 +50,15 @@ class RobotState:
     """One θ, θ̇: the robot there (screwcore's Configuration), the end-effector twist V_s = J_s θ̇ (None when
     zero), and what the parts computed (`parts[part] = ...`)."""
 
-    def __init__(self, chain: Configuration, V_s: np.ndarray | None, field=None):
+    def __init__(self, chain: Configuration, V_s: np.ndarray | None, field=None, box=None):
         self.chain = chain
         self.V_s = V_s
         self.field = field  # VelocityFieldView.compute(...) when the field is shown; it has V_s's axis
         self.axis = field.axis if field is not None else (sc.screw_axis(V_s) if V_s is not None else None)
+        self.segment = None  # the part of V_s's axis inside the robot's box (a, b), for a finite pitch
+        if self.axis is not None and box is not None and not math.isinf(float(self.axis.pitch)):
+            lo, hi, shortest = box
+            self.segment = geometry.clip_line(self.axis.point, self.axis.direction, lo, hi, min_length=shortest)
         self.parts: dict = {}
 
 
@@ -69,28 +85,43 @@ class RobotPage(Page):
         theta=None,
         field_density: int = 10,
         original: sc.Robot | None = None,
+        compare: sc.Robot | None = None,
+        base: str | None = None,
+        tip: str | None = None,
         **params,
     ):
         super().__init__(client, app, **params)
-        self.robot = robot if isinstance(robot, sc.Robot) else sc.load_robot(robot)
+        if isinstance(robot, sc.Robot):
+            self.robot = robot if base is None and tip is None else robot.rechain(base, tip)
+        else:
+            self.robot = sc.load_robot(robot, base_link=base, tip_link=tip)
         self.original = original  # the robot as loaded, when `robot` is an edited copy of it
         n = self.robot.dof
         self.size = robot_size(self.robot)
-        theta0 = np.zeros(n) if theta is None else np.asarray(theta, dtype=float)
+        home = self.robot.home_theta if self.robot.home_theta is not None else np.zeros(n)
+        theta0 = home if theta is None else np.asarray(theta, dtype=float)
         rates0 = np.full(n, 0.5) if rates is None else np.asarray(rates, dtype=float)
         self.menu_part = RobotMenuPart(self)
+        self.chain_part = ChainPart(self)
         self.lint_part = LintPart(self)  # first: the Jacobian part marks the joints with lint errors
         self.reference_part = ReferencePart(self)
         self.jacobian_part = JacobianPart(self)
+        self.joint_table_part = JointTablePart(self)  # after the Jacobian part: it labels from its columns
         self.editor_part = ScrewEditorPart(self)
         self.meshes_part = MeshesPart(self)
+        self.compare_part = ComparePart(self, compare)  # after the Jacobian part: it adds to its highlights
+        self.view_part = ViewPart(self)
         self.parts = [
             self.menu_part,
+            self.chain_part,
+            self.joint_table_part,
             self.reference_part,
             self.jacobian_part,
             self.lint_part,
             self.editor_part,
             self.meshes_part,
+            self.compare_part,
+            self.view_part,
         ]
         self.put = viser_adapter.Assigner()
         self.build_gui(theta0, rates0, field_density)
@@ -102,13 +133,15 @@ class RobotPage(Page):
             self.notify(f"Loaded {params['upload']} with warnings", "  \n".join(self.robot.warnings[:4]), "yellow")
 
     def camera(self):
-        centre = self.robot.joint_frames[:, :3, 3].mean(axis=0)
-        eye = centre + self.size * np.array([1.2, -1.9, 1.1])
-        return tuple(eye), tuple(centre)
+        """The whole robot (its link frames and meshes) from the standard three-quarter view (ViewPart)."""
+        return self.view_part.camera()
 
     def follow_params(self) -> dict:
-        """A student's tab opens the same robot by its menu name (a shipped or example robot)."""
-        return {"robot": self.menu_part.menu_key()}
+        """A student's tab opens the same robot by its menu name (a shipped or example robot), and its chain."""
+        params = {"robot": self.menu_part.menu_key()}
+        if self.robot.tree is not None:
+            params.update(base=self.robot.base_link, tip=self.robot.tip_link)
+        return params
 
     # -- building --------------------------------------------------------------------------------------
     def build_gui(self, theta0, rates0, field_density: int) -> None:
@@ -146,19 +179,29 @@ class RobotPage(Page):
                 self.show_screws = gui.add_checkbox("joint screws", True)
                 self.show_ellipsoid = gui.add_checkbox("velocity ellipsoid", True)
                 self.show_twist_axis = gui.add_checkbox("end-effector twist axis", True)
-                self.show_field = gui.add_checkbox("velocity field of V_s", True)
+                self.show_field = gui.add_checkbox("velocity field of V_s", False)
                 top = max(2.0, round(2 * self.size, 1))
-                self.field_extent = gui.add_slider("field extent (m)", 0.1, top, 0.05, round(0.6 * self.size, 2))
+                self.field_extent = gui.add_slider("field extent (m)", 0.05, top, 0.05, self.field_size())
                 self.field_density = gui.add_slider("field points per side", 2, 16, 1, int(field_density))
 
+    def field_size(self) -> float:
+        """Half the largest side of the robot's box at home (its link frames and meshes), to 0.05 m."""
+        lo, hi = bounds(self.robot)
+        return float(max(0.05, round(0.55 * float(np.max(hi - lo)) / 0.05) * 0.05))
+
+    def box(self, state_frames) -> tuple[np.ndarray, np.ndarray, float]:
+        """(lo, hi, shortest): the box around the base and the link frames at θ grown by AXIS_MARGIN · size,
+        inside which an infinite line is drawn, and the shortest length it is drawn with."""
+        lo, hi = geometry.bounding_box(np.concatenate([np.zeros((1, 3)), state_frames[:, :3, 3]]))
+        grow = AXIS_MARGIN * self.size
+        return lo - grow, hi + grow, 0.5 * self.size
+
     def build_scene(self, field_density: int) -> None:
-        self.chain = ChainView(self.scene, self.name("chain"), self.robot)
+        self.chain = ChainView(self.scene, self.name("chain"), self.robot, labels="names")
         self.twist_axis = MovingScrewAxisView(
             self.scene, self.name("twist_axis"), name="V_s", length=3 * self.size, arrow_length=0.3 * self.size
         )
-        self.field = VelocityFieldView(
-            self.scene, self.name("field"), extent=round(0.6 * self.size, 2), density=field_density
-        )
+        self.field = VelocityFieldView(self.scene, self.name("field"), extent=self.field_size(), density=field_density)
         for part in self.parts:
             part.build_scene()
 
@@ -191,11 +234,12 @@ class RobotPage(Page):
             state = RobotState(chain, None)
         else:
             field = None
-            if self.show_field.value:
+            box = self.box(chain.frames)
+            if self.show_field.value:  # centred on V_s's axis where it passes nearest the robot's middle
                 field = self.field.compute(
-                    V, near=chain.T[:3, 3], extent=self.field_extent.value, density=int(self.field_density.value)
+                    V, near=(box[0] + box[1]) / 2, extent=self.field_extent.value, density=int(self.field_density.value)
                 )
-            state = RobotState(chain, V, field)
+            state = RobotState(chain, V, field, box)
         for part in self.parts:
             state.parts[part] = part.compute(state)
         return state
@@ -209,12 +253,17 @@ class RobotPage(Page):
     def draw(self, state: RobotState) -> None:
         for part in self.parts:  # labels and highlights go on the chain before it is drawn
             part.draw(state)
-        self.chain.draw(state.chain)
         moving = state.V_s is not None
+        shown = moving and self.show_twist_axis.value and state.segment is not None
+        self.chain.draw(state.chain, taken=[state.segment[1]] if shown else ())  # V_s's label is at its end
         self.put(self.twist_axis.root, "visible", moving and self.show_twist_axis.value)
         self.put(self.field.root, "visible", moving and self.show_field.value)
         if moving and self.show_twist_axis.value:
-            self.twist_axis.update(state.axis, anchor=state.chain.T[:3, 3])
+            if state.segment is None:  # a pure translation: a free arrow at the tool
+                self.twist_axis.update(state.axis, anchor=state.chain.T[:3, 3])
+            else:  # the part of the axis inside the robot's box
+                a, b = state.segment
+                self.twist_axis.update(state.axis, anchor=(a + b) / 2, length=float(np.linalg.norm(b - a)))
         if moving and state.field is not None:
             self.field.draw(state.field)
         for part in self.parts:
@@ -238,7 +287,7 @@ class RobotPage(Page):
         """Open the robot page for `robot` in this tab; if that fails, this robot again (and say why)."""
         if self.app is None:
             raise RuntimeError("no app to open pages with")
-        keep = {"theta": self.theta, "rates": self.rates, "original": self.original}  # read before closing
+        keep = {"theta": self.theta, "rates": self.rates, "original": self.original, "compare": self.compare_part.other}
         try:
             self.app.open(self.client, "robot", robot=robot, **params)
         except Exception as exc:

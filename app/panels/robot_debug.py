@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import contextlib
 import dataclasses
+import html
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -17,10 +18,11 @@ import numpy as np
 import screwcore as sc
 from screwcore import geometry
 from screwcore.robots import RobotFileError, example_robots, lint, pose_error
-from screwcore.robots.configuration import axis_points
+from screwcore.robots.compare import compare_robots
+from screwcore.robots.configuration import axis_points, configuration
 from screwcore.robots.singularity import singularity_report_from_jacobian
 
-from ..primitives import palette
+from ..primitives import FrameView, ScrewAxesView, palette
 from ..primitives.reference_frame import ReferenceFrameView
 from ..primitives.robot_meshes import RobotMeshesView
 from ..robot_upload import load_upload
@@ -208,8 +210,8 @@ class JacobianState:
 
 
 class JacobianPart(Part):
-    """The Jacobian's columns, the singularity verdict, and the joint screws labelled with ω, q and h;
-    the dependent screws of a singular configuration drawn in yellow, joints with lint errors in red."""
+    """The Jacobian's columns and the singularity verdict; the dependent screws of a singular configuration
+    drawn in yellow, joints with lint errors in red (and marked in their labels: marks)."""
 
     def build_gui(self) -> None:
         with self.gui.add_folder("Jacobian and singularity"):
@@ -229,16 +231,19 @@ class JacobianPart(Part):
         report = singularity_report_from_jacobian(self.robot, c.J_s, singular_values=c.singular_values, rank=c.rank)
         return JacobianState(J=J, omega=J[:3].T.copy(), q=q, report=report)
 
+    def marks(self, state) -> list[str]:
+        """What each joint's label adds to its name: a lint error, or a dependent screw at this θ."""
+        dependent = set(state.parts[self].report.dependent)
+        errors = self.page.lint_part.error_joints
+        return [
+            " ⚠ lint error" if i in errors else (" ⚠ dependent" if i in dependent else "")
+            for i in range(self.robot.dof)
+        ]
+
     def draw(self, state) -> None:
         d: JacobianState = state.parts[self]
-        body = self.page.chain.mode == "body"
         dependent = set(d.report.dependent)
         errors = self.page.lint_part.error_joints
-        labels = []
-        for i, name in enumerate(self.robot.joint_names):
-            mark = " ⚠ lint error" if i in errors else (" ⚠ dependent" if i in dependent else "")
-            labels.append(text.screw_label(f"{name} (body)" if body else name, d.omega[i], d.q[i], mark))
-        self.page.chain.set_labels(labels)
         self.page.chain.set_highlight(
             {i: palette.DEPENDENT for i in dependent} | {i: palette.LINT_ERROR for i in errors}
         )
@@ -360,3 +365,142 @@ class MeshesPart(Part):
         if self.view is not None:
             self.page.on(self.show_meshes, lambda _: setattr(self.view, "visible", self.show_meshes.value))
             self.page.on(self.show_sticks, lambda _: setattr(self.page.chain.links, "visible", self.show_sticks.value))
+
+
+class ChainPart(Part):
+    """The chain of a file that is a tree of links (URDF, xacro, MJCF): base and tip chosen from its links, the
+    new chain taken from the file already read (its meshes too: Robot.rechain)."""
+
+    def build_gui(self) -> None:
+        tree = self.robot.tree
+        self.base = self.tip = None
+        if tree is None:
+            return
+        links = list(tree.link_names)
+        with self.gui.add_folder("Chain", expand_by_default=False):
+            self.base = self.gui.add_dropdown("base link", links, initial_value=self.robot.base_link)
+            self.tip = self.gui.add_dropdown("tip link", links, initial_value=self.robot.tip_link)
+            self.default = self.gui.add_button("Default chain (the arm's flange)")
+
+    def connect(self) -> None:
+        if self.base is None:
+            return
+        self.page.on(self.base, lambda _: self.apply(tip=None))
+        self.page.on(self.tip, lambda _: self.apply(tip=self.tip.value))
+        self.page.on(self.default, lambda _: self.apply(base=self.robot.tree.default_base, tip=None))
+
+    def apply(self, base: str | None = None, tip: str | None = None) -> None:
+        """Open the chain base → tip (a new base takes its default tip); on an error the dropdowns go back."""
+        base = self.base.value if base is None else base
+        if (base, tip) == (self.robot.base_link, self.robot.tip_link):
+            return
+        try:
+            robot = self.robot.rechain(base, tip)
+        except Exception:
+            self.base.value, self.tip.value = self.robot.base_link, self.robot.tip_link
+            raise
+        self.page.reopen(robot)
+
+
+@dataclass
+class CompareState:
+    axes: object  # screw_axis of B's J_s(θ) columns
+    anchors: np.ndarray  # (n_B, 3) B's joint frame origins at θ
+    T: np.ndarray  # B's end-effector pose
+
+
+class ComparePart(Part):
+    """A second model of the same robot: its joint screws drawn beside this one's, a table of per-joint
+    differences and the end-effector errors (screwcore.robots.compare), the joints that disagree in pink."""
+
+    def __init__(self, page, other: sc.Robot | None = None):
+        super().__init__(page)
+        self.other = other
+        self.result = None if other is None else compare_robots(page.robot, other)
+
+    @property
+    def disagreeing(self) -> list[int]:
+        return [] if self.result is None else self.result.disagreeing
+
+    def build_gui(self) -> None:
+        gui = self.gui
+        with gui.add_folder("Compare with another model", expand_by_default=self.other is not None):
+            options = ["(none)", *sc.shipped_robots(), *example_names()]
+            shown = "(none)" if self.other is None else f"B: {self.other.name}"
+            self.menu = gui.add_dropdown("model B", [*([shown] if self.other else []), *options], initial_value=shown)
+            self.upload = gui.add_upload_button(
+                "Load model B…", icon="upload", hint="a screw list, DH table or URDF of the same robot"
+            )
+            self.text = gui.add_markdown(self.table())
+
+    def table(self) -> str:
+        if self.result is None:
+            return "Load a second model of this robot (e.g. its DH table against the vendor's URDF) to compare them."
+        esc = html.escape
+        return text.comparison_markdown(self.result, esc(self.robot.name), esc(self.other.name))
+
+    def build_scene(self) -> None:
+        self.view = self.ee = None
+        if self.other is None:
+            return
+        page, n = self.page, self.other.dof
+        size = page.size
+        self.view = ScrewAxesView(
+            page.scene,
+            page.name("compare", "screws"),
+            n,
+            length=0.6 * size,
+            arrow_length=0.2 * size,
+            thickness=0.008 * size,
+            labels=False,
+        )
+        self.view.highlight = {i: palette.COMPARED for i in range(n)}
+        self.ee = FrameView(page.scene, page.name("compare", "ee"), "B: end-effector", axes_length=0.15 * size)
+        self.ee.label.position = (0.0, 0.0, 0.15 * size)  # at its z axis' tip, off A's end-effector label
+
+    def connect(self) -> None:
+        self.page.on(self.menu, lambda _: self.choose())
+        self.upload.on_upload(self.page.guard(lambda _: self.load_uploaded(), title="Could not load model B"))
+
+    def choose(self) -> None:
+        if self.menu.value == "(none)":
+            return self.open(None)
+        if self.other is not None and self.menu.value == f"B: {self.other.name}":
+            return None
+        self.open(sc.load_robot(self.menu.value))
+
+    def load_uploaded(self) -> None:
+        f = self.upload.value
+        if not f.name:
+            return
+        try:
+            other = load_upload(f.name, f.content)
+        except RobotFileError as exc:
+            self.page.notify(f"Could not load {Path(f.name).name}", str(exc))
+            return
+        self.open(other)
+
+    def open(self, other) -> None:
+        page = self.page
+        page.reopen(page.robot, theta=page.theta, rates=page.rates, original=page.original, compare=other)
+
+    def compute(self, state):
+        if self.other is None:
+            return None
+        n, theta = self.other.dof, state.chain.theta
+        t = np.zeros(n)
+        t[: min(n, len(theta))] = theta[:n]
+        c = configuration(self.other, t)
+        return CompareState(sc.screw_axis(c.J_s.T), c.frames[:n, :3, 3], c.T)
+
+    def draw(self, state) -> None:
+        if self.disagreeing:
+            mark = {i: palette.DISAGREE for i in self.disagreeing if i < self.robot.dof}
+            self.page.chain.set_highlight({**self.page.chain.highlight, **mark})
+
+    def draw_after(self, state) -> None:
+        d: CompareState | None = state.parts[self]
+        if d is None:
+            return
+        self.view.update(d.axes, anchors=d.anchors)
+        self.ee.update(d.T)

@@ -74,11 +74,6 @@ def lint_text(findings, warnings=()) -> str:
     return "\n".join(lines)
 
 
-def screw_label(name: str, omega, q, mark: str = "") -> str:
-    """The text before 'h = ...' in a joint screw's label: its name, ω and a point q on its axis."""
-    return f"{name}  ω = {formatting.vec(np.asarray(omega))}  q = {formatting.vec(np.asarray(q))}{mark}"
-
-
 def chain_text(robot, state) -> str:
     """A robot at one θ (a screwcore Configuration): its joints, θ, the tool position, σ_min(J_s) and the
     condition number."""
@@ -91,3 +86,86 @@ def chain_text(robot, state) -> str:
         + (" · **singular**: the joint screws are dependent" if state.singular else ""),
     ]
     return "  \n".join(lines)
+
+
+def screw_full_label(name: str, S, q, mark: str = "") -> str:
+    """A joint's full label before 'h = …': its name, its screw (ω, v) (a column of J) and a point q on its axis."""
+    S = np.asarray(S, dtype=float)
+    return f"{name}  ω = {formatting.vec(S[:3])}  v = {formatting.vec(S[3:])}  q = {formatting.vec(q)}{mark}"
+
+
+def joint_detail(robot, i: int, name: str, theta: float, S, q, pitch: float, body: bool = False) -> str:
+    """The selected joint in the panel: type, θ, limits, its screw as a column of J, a point on its axis, pitch."""
+    kind = robot.joint_types[i]
+    unit = "m" if kind == "prismatic" else "rad"
+    lo, hi = (formatting.num(float(x)) for x in robot.limits[i])
+    col = "J_b" if body else "J_s"
+    S = np.asarray(S, dtype=float)
+    return (
+        f"**joint {i + 1}: {name}** ({kind}) · θ = {formatting.num(theta)} {unit} · "
+        f"limits [{lo}, {hi}]  \n"
+        f"column {i + 1} of {col}: ω = {formatting.vec(S[:3])}, v = {formatting.vec(S[3:])}  \n"
+        f"axis point q = {formatting.vec(q)} · pitch h = {formatting.pitch_text(pitch)}"
+    )
+
+
+COMPARE_HEAD = ("#", "joint A", "joint B", "types", "angle (°)", "distance (m)", "pitch A", "pitch B", "verdict")
+
+
+def _short(kind: str) -> str:
+    return {"revolute": "R", "prismatic": "P"}.get(kind, kind)
+
+
+def comparison_rows(cmp) -> list[tuple[str, ...]]:
+    """One row per compared joint (COMPARE_HEAD's columns), for the panel's table and the command line's."""
+    rows = []
+    for d in cmp.joints:
+        rows.append(
+            (
+                str(d.index + 1),
+                d.name_a,
+                d.name_b,
+                f"{_short(d.type_a)}/{_short(d.type_b)}",
+                f"{math.degrees(d.angle):.3g}",
+                "—" if math.isnan(d.distance) else f"{d.distance:.3g}",
+                formatting.pitch_text(d.pitch_a, ""),
+                formatting.pitch_text(d.pitch_b, ""),
+                "agree" if d.agree else "DISAGREE: " + ", ".join(d.reasons),
+            )
+        )
+    return rows
+
+
+def comparison_summary(cmp) -> list[str]:
+    """The end-effector errors over the samples, and the verdict."""
+    lines = []
+    if cmp.samples:
+        lines.append(
+            f"end-effector over {cmp.samples} random configurations: max |Δp| = {cmp.position_error:.3g} m, "
+            f"max rotation {math.degrees(cmp.orientation_error):.3g}°"
+        )
+    lines.append(f"verdict: {cmp.verdict()}")
+    return lines
+
+
+def comparison_markdown(cmp, name_a: str, name_b: str) -> str:
+    """The comparison as a Markdown table (names escaped by the caller)."""
+    head = f"**A** = {name_a} ({cmp.dof_a} joints) · **B** = {name_b} ({cmp.dof_b} joints), tolerance {cmp.tol:g}"
+    table = ["| " + " | ".join(COMPARE_HEAD) + " |", "|" + "---|" * len(COMPARE_HEAD)]
+    for row in comparison_rows(cmp):
+        cells = list(row)
+        if not cells[-1].startswith("agree"):
+            cells[-1] = f"**{cells[-1]}**"
+        table.append("| " + " | ".join(c.replace("|", "\\|") for c in cells) + " |")
+    summary = "  \n".join(comparison_summary(cmp))
+    return f"{head}\n\n" + "\n".join(table) + f"\n\n{summary}"
+
+
+def comparison_table(cmp) -> str:
+    """The comparison as aligned plain text (the command line)."""
+    rows = [COMPARE_HEAD, *comparison_rows(cmp)]
+    widths = [max(len(r[k]) for r in rows) for k in range(len(COMPARE_HEAD) - 1)]
+    lines = [f"A = {cmp.name_a} ({cmp.dof_a} joints), B = {cmp.name_b} ({cmp.dof_b} joints), tolerance {cmp.tol:g}"]
+    for r in rows:
+        lines.append("  ".join(c.ljust(w) for c, w in zip(r[:-1], widths)) + "  " + r[-1])
+    return "\n".join(lines + comparison_summary(cmp))

@@ -25,6 +25,9 @@ PATH = (230, 60, 140)
 ELLIPSOID = (80, 200, 200)
 DEPENDENT = (250, 200, 0)  # joint screws of a minimal dependent set at a singular configuration
 LINT_ERROR = (230, 30, 30)  # joints with a lint error
+COMPARED = (120, 120, 120)  # the joint screws of the model compared with (the second chain)
+DISAGREE = (255, 90, 180)  # joints that disagree with the model compared with
+FLOOR, FLOOR_SECTION = (205, 208, 214), (160, 164, 172)  # the floor grid's cells and sections
 
 # plain colours, for scenes that name an object by its colour
 RED, GREEN, BLUE = (220, 50, 47), (40, 160, 60), (38, 110, 210)

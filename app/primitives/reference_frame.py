@@ -19,6 +19,8 @@ class ReferenceFrameView(Layer):
         self.root = scene.add_frame(prefix, show_axes=False)
         self.frame = FrameView(scene, f"{prefix}/frame", label, axes_length=axes_length)
         self.frame.frame.axes_radius = axes_length / 60
+        if self.frame.label is not None:  # at the tip of its z axis, off the POE end-effector's label
+            self.frame.label.position = (0.0, 0.0, axes_length)
         self.gap = scene.add_line_segments(f"{prefix}/gap", np.zeros((1, 2, 3)), np.array(GAP), thickness=3.0)
         self.put = viser_adapter.Assigner()
 

@@ -47,6 +47,7 @@ class ScrewAxesView(Layer):
         self.units = units
         self.magnitude_names = magnitude_names
         self.show_magnitude = show_magnitude
+        self.pitch_in_label = True  # False: a label is its name alone
         self.names = list(names) if names is not None else ([""] * count)
         self.root = scene.add_frame(prefix, show_axes=False, visible=visible)
         zeros = np.zeros((count, 2, 3))
@@ -68,6 +69,8 @@ class ScrewAxesView(Layer):
         self.put = viser_adapter.Assigner()
 
     def label_text(self, i: int, h: float, magnitude: float) -> str:
+        if not self.pitch_in_label:
+            return self.names[i]
         kind = 1 if math.isinf(h) else 0
         parts = [self.names[i]] if self.names[i] else []
         parts.append(f"h = {formatting.pitch_text(h, self.units[2])}")
@@ -136,14 +139,17 @@ class ScrewAxisView(ScrewAxesView):
 class MovingScrewAxisView(ScrewAxisView):
     """One screw axis drawn once in its own frame, the root node: its line, arrow and label lie along the
     local z axis, and update() poses the root at the drawn centre with z along the axis (geometry.axis_frame),
-    so a moved axis costs one pose and no geometry; the local drawing is redone only when the label's text
-    or the kind of axis (a line, or a free vector for pitch ∞) changes."""
+    so a moved axis costs one pose and no geometry; the local drawing is redone only when the label's text,
+    the kind of axis (a line, or a free vector for pitch ∞) or the line's length (update(length=...), e.g.
+    the part of the axis inside the robot's box) changes by more than 2 %."""
 
     def __init__(self, scene, prefix: str, **kwargs):
         super().__init__(scene, prefix, **kwargs)
         self._drawn: tuple | None = None
 
-    def update(self, axis: ScrewAxis, anchor=None) -> None:
+    def update(self, axis: ScrewAxis, anchor=None, length: float | None = None) -> None:
+        if length is not None and abs(length - self.length) > 0.02 * self.length:
+            self.length, self._drawn = float(length), None
         point = np.asarray(axis.point, dtype=float).reshape(3)
         direction = np.asarray(axis.direction, dtype=float).reshape(3)
         pitch, magnitude = float(np.reshape(axis.pitch, ())), float(np.reshape(axis.magnitude, ()))

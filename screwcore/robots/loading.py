@@ -1,7 +1,9 @@
 """load_robot: one entry point for every robot file format and shipped name.
 
-Formats: URDF (.urdf, see urdf.py), Denavit–Hartenberg tables (YAML/JSON with a `dh` key, see dh.py)
-and screw lists (YAML/JSON with `home`/`M` and `joints`, or `S`/`B` arrays). Names: a shipped robot
+Formats: URDF (.urdf, see urdf.py), xacro (.xacro, .urdf.xacro: xacro_files.py, optional package xacro),
+MuJoCo MJCF (.xml with a <mujoco> root: mjcf.py, optional package mujoco), Denavit–Hartenberg tables
+(YAML/JSON with a `dh` key, see dh.py) and screw lists (YAML/JSON with `home`/`M` and `joints`, or `S`/`B`
+arrays; export.py writes them). Names: a shipped robot
 ("ur5", see shipped_robots()) or "example:NAME" from the optional example-robot-data package.
 """
 
@@ -18,7 +20,7 @@ from .lint import se3_problem
 from .model import Robot, RobotFileError, robot_from_screws
 from .parsing import home_matrix, joint_type, limits_entry, numbers, read_mapping
 
-SUFFIXES = (".yaml", ".yml", ".json", ".urdf")
+SUFFIXES = (".yaml", ".yml", ".json", ".urdf", ".xacro", ".xml")
 
 
 def assets() -> Path:
@@ -48,23 +50,44 @@ def resolve_path(path_or_name) -> Path:
     return path
 
 
-def load_robot(path_or_name, base_link: str | None = None, tip_link: str | None = None, meshes: bool = True) -> Robot:
-    """Load a robot from a screw-list, DH (YAML/JSON) or URDF file, a shipped name such as "ur5",
-    or "example:ur5" (example-robot-data). base_link / tip_link choose the chain of a URDF (defaults:
-    the root and the end of the longest chain); meshes=False skips loading a URDF's meshes.
+def load_robot(
+    path_or_name,
+    base_link: str | None = None,
+    tip_link: str | None = None,
+    meshes: bool = True,
+    xacro_args: dict | None = None,
+) -> Robot:
+    """Load a robot from a screw-list, DH (YAML/JSON), URDF, xacro or MJCF file, a shipped name such as "ur5",
+    or "example:ur5" (example-robot-data). base_link / tip_link choose the chain of a URDF, xacro or MJCF
+    (defaults: the root, and the arm's flange: chains.default_tip); meshes=False skips loading the meshes;
+    xacro_args are a xacro file's substitution arguments (name -> value).
     Raises RobotFileError (a ValueError) whose one-line message names the file and the element."""
     path = resolve_path(path_or_name)
     suffix = path.suffix.lower()
+    from .xacro_files import is_xacro
+
+    if xacro_args and not is_xacro(path):
+        raise RobotFileError(f"{path}: xacro arguments apply to .xacro files only")
     if suffix == ".urdf":
         from .urdf import robot_from_urdf
 
         return robot_from_urdf(path, base_link=base_link, tip_link=tip_link, meshes=meshes)
-    if suffix == ".xacro":
-        raise RobotFileError(f"{path}: xacro is not read directly; expand it first (xacro {path.name} > out.urdf)")
+    if is_xacro(path):
+        from .xacro_files import robot_from_xacro
+
+        return robot_from_xacro(path, xacro_args, base_link=base_link, tip_link=tip_link, meshes=meshes)
+    if suffix == ".xml":
+        from .mjcf import is_mjcf, robot_from_mjcf
+
+        if not is_mjcf(path):
+            raise RobotFileError(f"{path}: an .xml robot file must be MuJoCo MJCF (a <mujoco> root element)")
+        return robot_from_mjcf(path, base_link=base_link, tip_link=tip_link, meshes=meshes)
     if suffix not in (".yaml", ".yml", ".json"):
-        raise RobotFileError(f"{path}: unknown robot file type {suffix!r} (use .yaml, .yml, .json or .urdf)")
+        raise RobotFileError(
+            f"{path}: unknown robot file type {suffix!r} (use .yaml, .yml, .json, .urdf, .xacro or MJCF .xml)"
+        )
     if base_link is not None or tip_link is not None:
-        raise RobotFileError(f"{path}: base_link and tip_link apply to URDF files only")
+        raise RobotFileError(f"{path}: base and tip links apply to URDF, xacro and MJCF files only")
     data = read_mapping(path)
     return robot_from_mapping(data, path)
 

@@ -63,17 +63,22 @@ def primitive(geom):
 
 
 def load_mesh(file: Path, cache: dict):
-    """A trimesh.Trimesh from a file (cached per load); raises on a missing or unreadable file."""
+    """A trimesh.Trimesh from a file (cached, and so is a failure); raises on a missing or unreadable file."""
     import trimesh
 
     key = str(file)
     if key not in cache:
-        if not file.is_file():
-            raise FileNotFoundError(f"no such file {file}")
-        mesh = trimesh.load(key, force="mesh")
-        if not isinstance(mesh, trimesh.Trimesh) or len(mesh.faces) == 0:
-            raise ValueError(f"{file.name} holds no triangles")
-        cache[key] = mesh
+        try:
+            if not file.is_file():
+                raise FileNotFoundError(f"no such file {file}")
+            mesh = trimesh.load(key, force="mesh")
+            if not isinstance(mesh, trimesh.Trimesh) or len(mesh.faces) == 0:
+                raise ValueError(f"{file.name} holds no triangles")
+            cache[key] = mesh
+        except Exception as exc:
+            cache[key] = exc
+    if isinstance(cache[key], Exception):
+        raise cache[key]
     return cache[key].copy()
 
 
@@ -108,10 +113,11 @@ def fallback(link, urdf: Path, cache: dict):
     return trimesh.creation.box(extents=[FALLBACK_BOX] * 3), None, f"a {FALLBACK_BOX * 100:g} cm box"
 
 
-def attach_meshes(robot, urdf: Path, links: dict, parent_joint: dict, poses: dict, to_base, chain_children):
-    """Fill robot.meshes {frame index: [(Trimesh, T_frame_mesh)]} and add a warning per mesh not found."""
+def attach_meshes(robot, urdf: Path, links: dict, parent_joint: dict, poses: dict, to_base, chain_children, cache=None):
+    """Fill robot.meshes {frame index: [(Trimesh, T_frame_mesh)]} and add a warning per mesh not found. cache:
+    the meshes already read from this file (kept by the caller, so another chain of it reads no file again)."""
     index = {c: i for i, c in enumerate(chain_children)}
-    cache: dict = {}
+    cache = {} if cache is None else cache
     inv_frames = np.linalg.inv(robot.joint_frames)
     for name, link in links.items():
         n, key = name, -1

@@ -39,7 +39,11 @@ class Robot:
     meshes: joint-frame index -> list of (trimesh.Trimesh, T_frame_mesh); index -1 is the base (space frame),
     so a mesh's pose at θ is joint_frames_at(θ)[i] @ T_frame_mesh (T_frame_mesh alone for -1).
     reference_fk: θ (..., n) -> (..., 4, 4) from the file's own kinematics (yourdfpy for URDF, the DH
-    product for DH tables), or None; reference names it.
+    product for DH tables, MuJoCo for MJCF), or None; reference names it.
+    tree: the parsed file when it is a tree of links (URDF, xacro, MJCF), or None: `tree.link_names`, and
+    `tree.robot(base, tip)` takes another chain of it without reading the file or its meshes again (see
+    rechain); base_link: the link the chain starts from (the tip is link_names[-1]).
+    home_theta: the configuration the file names as its home pose (an MJCF keyframe "home"), or None.
     """
 
     name: str
@@ -60,6 +64,9 @@ class Robot:
     link_inertias: np.ndarray | None = None
     com_frames: np.ndarray | None = None
     _dynamics: object = field(default=None, init=False, repr=False, compare=False)  # screwcore.dynamics' cache
+    tree: object = None
+    base_link: str = ""
+    home_theta: np.ndarray | None = None
 
     def __post_init__(self):
         self.screws = as_array(self.screws, "screws", (6,)).reshape(-1, 6)
@@ -74,6 +81,8 @@ class Robot:
             raise ValueError(f"robot {self.name!r}: continuous needs {n} entries and link_names {n + 1}")
         self.limits = np.asarray(self.limits, dtype=np.float64).reshape(n, 2)
         self.joint_frames = np.asarray(self.joint_frames, dtype=np.float64).reshape(n + 1, 4, 4)
+        if self.home_theta is not None:
+            self.home_theta = np.asarray(self.home_theta, dtype=np.float64).reshape(n)
         if len(self.joint_names) != n or len(self.joint_types) != n:
             raise ValueError(
                 f"robot {self.name!r}: {n} screws but {len(self.joint_names)} names and {len(self.joint_types)} types"
@@ -168,6 +177,18 @@ class Robot:
         return _core.unskew(self.link_inertias[:, :3, 3:] / self.masses[:, None, None])
 
     # -- other robots -------------------------------------------------------------------------------------
+    @property
+    def tip_link(self) -> str:
+        return self.link_names[-1]
+
+    def rechain(self, base_link: str | None = None, tip_link: str | None = None) -> Robot:
+        """The chain base_link → tip_link of the same file (None: this robot's base, or the file's default tip),
+        its meshes reused; RobotFileError when the robot does not come from a tree of links, or naming the link."""
+        if self.tree is None:
+            raise RobotFileError(f"{self.name}: not read from a tree of links (URDF, xacro, MJCF): no other chain")
+        base = self.base_link if base_link is None else base_link
+        return self.tree.robot(base, tip_link)
+
     def clip(self, theta) -> np.ndarray:
         return np.clip(theta, self.limits[:, 0], self.limits[:, 1])
 

@@ -9,6 +9,7 @@ S = (0, R_j a_j) for prismatic ones; fixed joints only carry P along. M = P_tip.
 
 from __future__ import annotations
 
+import io
 import logging
 import threading
 from dataclasses import dataclass, field
@@ -17,6 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from .. import tolerances
+from . import chains
 from .model import Robot, RobotFileError, joint_screw
 
 MOVABLE = ("revolute", "continuous", "prismatic")
@@ -70,8 +72,9 @@ def rpy_matrix(rpy) -> np.ndarray:
 class Parser:
     """Reads the links and joints of a URDF file; every error names the file, the line and the element."""
 
-    def __init__(self, path: Path):
+    def __init__(self, path: Path, text: bytes | None = None):
         self.path = path
+        self.text = text
 
     def fail(self, el, what: str):
         line = f"line {el.sourceline}: " if el is not None and el.sourceline else ""
@@ -99,7 +102,11 @@ class Parser:
         from lxml import etree
 
         try:
-            root = etree.parse(str(self.path), etree.XMLParser(remove_comments=True)).getroot()
+            parser = etree.XMLParser(remove_comments=True)
+            if self.text is None:
+                root = etree.parse(str(self.path), parser).getroot()
+            else:
+                root = etree.fromstring(self.text, parser)
         except etree.XMLSyntaxError as exc:
             raise RobotFileError(f"{self.path}: malformed XML: {' '.join(str(exc).split())}") from None
         except OSError as exc:
@@ -269,94 +276,112 @@ def refused(j: Joint) -> str | None:
 
 
 def default_tip(base: str, links: dict, children: dict) -> str:
-    """The end of the longest chain below base that has no refused (mimic, floating, planar) joint:
-    most movable joints, then most joints, then first in the file. If no such chain moves at all
-    but a refused joint lies below base, the longest chain through it (which load_robot then refuses)."""
-    order = {n: i for i, n in enumerate(links)}
-
-    def best(through_refused: bool):
-        top, top_key, stack = base, None, [(base, 0, 0)]
-        while stack:
-            n, moving, depth = stack.pop()
-            key = (moving, depth, -order[n])
-            if top_key is None or key > top_key:
-                top, top_key = n, key
-            for j in children[n]:
-                if through_refused or not refused(j):
-                    stack.append((j.child, moving + (j.type in MOVABLE), depth + 1))
-        return top, top_key[0]
-
-    tip, moving = best(False)
-    return tip if moving else best(True)[0]
+    """The tip of the default chain below base: the arm's flange, not a gripper's finger (chains.default_tip)."""
+    return chains.default_tip(base, list(links), children, moving=lambda j: int(j.type in MOVABLE), refused=refused)
 
 
 def robot_from_urdf(path: Path, base_link=None, tip_link=None, meshes=True) -> Robot:
-    """Robot for the chain base_link → tip_link of a URDF (defaults: the root, the end of the longest chain)."""
-    name, links, joints = Parser(path).parse()
-    root, parent_joint, children = tree(path, links, joints)
-    base = root if base_link is None else str(base_link)
-    for which, link in (("base_link", base), ("tip_link", tip_link)):
-        if link is not None and link not in links:
-            some = ", ".join(list(links)[:8]) + (", ..." if len(links) > 8 else "")
-            raise RobotFileError(f"{path}: {which} {link!r}: no such link (links: {some})")
-    tip = default_tip(base, links, children) if tip_link is None else str(tip_link)
-    chain = path_joints(parent_joint, base, tip)
-    if chain is None:
-        raise RobotFileError(f"{path}: tip_link {tip!r} is not below base_link {base!r}")
-    for j in chain:
-        why = refused(j)
-        if why:
-            raise RobotFileError(
-                f"{path}: line {j.line}: joint {j.name!r} on the chain {base} → {tip} is {why}, which is not "
-                f"supported; choose tip_link above it (e.g. {j.parent!r}) or base_link below it (e.g. {j.child!r})"
-            )
-    if not any(j.type in MOVABLE for j in chain):
-        raise RobotFileError(
-            f"{path}: the chain {base} → {tip} has no revolute, continuous or prismatic joint; choose another tip_link"
-        )
-    poses = zero_poses(root, children)
-    to_base = np.linalg.inv(poses[base])
-    screws, frames, jnames, jtypes, cont, limits, lnames, warnings = [], [], [], [], [], [], [], []
-    for j in chain:
-        if j.type not in MOVABLE:
-            continue
-        P = to_base @ poses[j.child]
-        norm = np.linalg.norm(j.axis)
-        if abs(norm - 1) > tolerances.LINT:
-            warnings.append(f"{path}: line {j.line}: joint {j.name!r}: axis {j.axis} is not unit; normalized")
-        w = P[:3, :3] @ (j.axis / norm)
-        p = P[:3, 3]
-        prismatic = j.type == "prismatic"
-        screws.append(joint_screw(w, p, prismatic))
-        frames.append(P)
-        jnames.append(j.name)
-        jtypes.append("prismatic" if j.type == "prismatic" else "revolute")
-        cont.append(j.type == "continuous")
-        limits.append(j.limits)
-        lnames.append(j.child)
-    M = to_base @ poses[tip]
-    frames.append(M)
-    lnames.append(tip)
-    robot = Robot(
-        name=f"{name} ({base} → {tip})",
-        screws=np.array(screws).reshape(-1, 6),
-        home=M,
-        joint_names=jnames,
-        joint_types=jtypes,
-        limits=np.array(limits, dtype=np.float64).reshape(-1, 2),
-        joint_frames=np.array(frames),
-        source=f"URDF {path.name}",
-        path=str(path),
-        warnings=warnings,
-        continuous=cont,
-        link_names=lnames,
-    )
-    robot.reference_fk, robot.reference = yourdfpy_reference(path, base, tip, jnames, warnings)
-    if meshes:
-        from .meshes import attach_meshes
+    """Robot for the chain base_link → tip_link of a URDF (defaults: the root, and the arm's flange:
+    chains.default_tip)."""
+    return UrdfFile(path).robot(base_link, tip_link, meshes=meshes)
 
-        attach_meshes(robot, path, links, parent_joint, poses, to_base, [j.child for j in chain if j.type in MOVABLE])
-    return robot
+
+class UrdfFile:
+    """A URDF parsed once (from its path, or from `text`, e.g. a xacro expansion, shown as `shown` in errors):
+    its links in file order, its tree and home poses. robot(base, tip) takes any chain of it; the meshes are
+    read once per file and kept, so taking another chain reads no file again."""
+
+    def __init__(self, path: Path, text: bytes | None = None, shown: str | None = None, source: str = "URDF"):
+        self.path = Path(path)
+        self.shown = Path(shown) if shown else self.path
+        self.text = text
+        self.source = source
+        self.name, self.links, self.joints = Parser(self.shown, text).parse()
+        self.root, self.parent_joint, self.children = tree(self.shown, self.links, self.joints)
+        self.poses = zero_poses(self.root, self.children)
+        self.mesh_cache: dict = {}
+
+    @property
+    def link_names(self) -> list[str]:
+        return list(self.links)
+
+    @property
+    def default_base(self) -> str:
+        return self.root
+
+    def default_tip(self, base: str | None = None) -> str:
+        return default_tip(self.root if base is None else base, self.links, self.children)
+
+    def robot(self, base_link=None, tip_link=None, meshes=True) -> Robot:
+        path, links, parent_joint, children = self.shown, self.links, self.parent_joint, self.children
+        base = self.root if base_link is None else str(base_link)
+        for which, link in (("base_link", base), ("tip_link", tip_link)):
+            if link is not None and link not in links:
+                some = ", ".join(list(links)[:8]) + (", ..." if len(links) > 8 else "")
+                raise RobotFileError(f"{path}: {which} {link!r}: no such link (links: {some})")
+        tip = default_tip(base, links, children) if tip_link is None else str(tip_link)
+        chain = path_joints(parent_joint, base, tip)
+        if chain is None:
+            raise RobotFileError(f"{path}: tip_link {tip!r} is not below base_link {base!r}")
+        for j in chain:
+            why = refused(j)
+            if why:
+                raise RobotFileError(
+                    f"{path}: line {j.line}: joint {j.name!r} on the chain {base} → {tip} is {why}, which is not "
+                    f"supported; choose tip_link above it (e.g. {j.parent!r}) or base_link below it (e.g. {j.child!r})"
+                )
+        if not any(j.type in MOVABLE for j in chain):
+            raise RobotFileError(
+                f"{path}: the chain {base} → {tip} has no revolute, continuous or prismatic joint; "
+                "choose another tip_link"
+            )
+        poses = self.poses
+        to_base = np.linalg.inv(poses[base])
+        screws, frames, jnames, jtypes, cont, limits, lnames, warnings = [], [], [], [], [], [], [], []
+        for j in chain:
+            if j.type not in MOVABLE:
+                continue
+            P = to_base @ poses[j.child]
+            norm = np.linalg.norm(j.axis)
+            if abs(norm - 1) > tolerances.LINT:
+                warnings.append(f"{path}: line {j.line}: joint {j.name!r}: axis {j.axis} is not unit; normalized")
+            w = P[:3, :3] @ (j.axis / norm)
+            p = P[:3, 3]
+            prismatic = j.type == "prismatic"
+            screws.append(joint_screw(w, p, prismatic))
+            frames.append(P)
+            jnames.append(j.name)
+            jtypes.append("prismatic" if j.type == "prismatic" else "revolute")
+            cont.append(j.type == "continuous")
+            limits.append(j.limits)
+            lnames.append(j.child)
+        M = to_base @ poses[tip]
+        frames.append(M)
+        lnames.append(tip)
+        robot = Robot(
+            name=f"{self.name} ({base} → {tip})",
+            screws=np.array(screws).reshape(-1, 6),
+            home=M,
+            joint_names=jnames,
+            joint_types=jtypes,
+            limits=np.array(limits, dtype=np.float64).reshape(-1, 2),
+            joint_frames=np.array(frames),
+            source=f"{self.source} {self.path.name}",
+            path=str(self.path),
+            warnings=warnings,
+            continuous=cont,
+            link_names=lnames,
+            tree=self,
+            base_link=base,
+        )
+        document = self.path if self.text is None else self.text
+        robot.reference_fk, robot.reference = yourdfpy_reference(path, document, base, tip, jnames, warnings)
+        if meshes:
+            from .meshes import attach_meshes
+
+            chain_children = [j.child for j in chain if j.type in MOVABLE]
+            attach_meshes(robot, self.path, links, parent_joint, poses, to_base, chain_children, self.mesh_cache)
+        return robot
 
 
 def zero_poses(root: str, children: dict) -> dict:
@@ -370,13 +395,15 @@ def zero_poses(root: str, children: dict) -> dict:
     return poses
 
 
-def yourdfpy_reference(path: Path, base: str, tip: str, joint_names: list, warnings: list):
-    """(θ ↦ T_base_tip(θ) from yourdfpy's own forward kinematics, "yourdfpy"), or (None, "") with a warning."""
+def yourdfpy_reference(path: Path, document, base: str, tip: str, joint_names: list, warnings: list):
+    """(θ ↦ T_base_tip(θ) from yourdfpy's own forward kinematics of `document` (a path, or the URDF's bytes),
+    "yourdfpy"), or (None, "") with a warning naming `path`."""
     try:
         import yourdfpy
 
         logging.getLogger("yourdfpy").setLevel(logging.ERROR)
-        model = yourdfpy.URDF.load(str(path), build_scene_graph=True, load_meshes=False)
+        source = io.BytesIO(document) if isinstance(document, bytes) else str(document)
+        model = yourdfpy.URDF.load(source, build_scene_graph=True, load_meshes=False)
         model.get_transform(tip, base)
     except Exception as exc:  # the reference is optional; say why it is missing
         warnings.append(f"{path}: yourdfpy could not load the file for the reference FK: {exc}")
