@@ -200,20 +200,20 @@ def line_angle(d1, d2) -> np.ndarray:
     """The angle (rad, in [0, π]) between directions d1 and d2 (..., 3): atan2(|d1 × d2|, d1 · d2)."""
     a = as_array(d1, "d1", (3,))
     b = as_array(d2, "d2", (3,))
-    return np.arctan2(np.linalg.norm(_cross(a, b), axis=-1), np.sum(a * b, axis=-1))
+    return np.arctan2(np.linalg.norm(_core.cross(a, b), axis=-1), np.sum(a * b, axis=-1))
 
 
 def line_distance(p1, d1, p2, d2) -> np.ndarray:
     """The distance between the line through p1 along d1 and the line through p2 along d2 (..., 3):
-    |(p2 − p1) · n̂| with n = d1 × d2, or |(p2 − p1) × d̂1| for parallel lines (|n̂| < 1e-12)."""
+    |(p2 − p1) · n̂| with n = d1 × d2, or |(p2 − p1) × d̂1| for parallel lines (|n| < tolerances.PARALLEL)."""
     p1, d1 = as_array(p1, "p1", (3,)), _unit(as_array(d1, "d1", (3,)), "d1")
     p2, d2 = as_array(p2, "p2", (3,)), _unit(as_array(d2, "d2", (3,)), "d2")
     r = p2 - p1
-    n = _cross(d1, d2)
+    n = _core.cross(d1, d2)
     s = np.linalg.norm(n, axis=-1)
-    parallel = s < 1e-12
+    parallel = s < tolerances.PARALLEL
     skew = np.abs(np.sum(r * n, axis=-1)) / np.where(parallel, 1.0, s)
-    return np.where(parallel, np.linalg.norm(_cross(r, d1), axis=-1), skew)
+    return np.where(parallel, np.linalg.norm(_core.cross(r, d1), axis=-1), skew)
 
 
 def clip_line(point, direction, lo, hi, *, min_length: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
@@ -225,7 +225,7 @@ def clip_line(point, direction, lo, hi, *, min_length: float = 0.0) -> tuple[np.
     lo, hi = np.asarray(lo, dtype=float).reshape(3), np.asarray(hi, dtype=float).reshape(3)
     t0, t1 = -np.inf, np.inf
     for k in range(3):
-        if abs(d[k]) < 1e-15:
+        if abs(d[k]) < tolerances.PARALLEL:
             if not lo[k] <= p[k] <= hi[k]:
                 t0, t1 = 1.0, 0.0  # parallel to this slab and outside it
                 break

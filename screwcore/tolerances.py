@@ -59,3 +59,13 @@ FIELD_ZERO = 1e-9
 
 REAL_PART = 1e-12
 """A dual quaternion whose real part is shorter than this is not a rigid motion."""
+
+COMPARE = 1e-6
+"""compare_robots: two models of one robot disagree at a joint when the angle between its axes (rad), the
+distance between its lines (m) or its pitches (m/rad) differ by more, and their end-effectors when a pose
+error over the samples does. Like LINT: a DH table and a URDF written to 4–6 digits differ by 1e-7-sized
+residues that are not disagreements, while a millimetre or a milliradian is."""
+
+PARALLEL = 1e-12
+"""Two unit directions whose cross product is shorter than this are parallel (line_distance then measures
+between parallel lines; clip_line treats a direction component this small as parallel to that face)."""

@@ -17,12 +17,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .. import tolerances
 from ..geometry import line_angle, line_distance
 from ..screws import screw_axis, transform_twist
 from ..se3 import inv_se3
 from .lint import pose_error
 
-TOL = 1e-6  # rad, m and m/rad: a larger difference is a disagreement
+TOL = tolerances.COMPARE  # rad, m and m/rad: a larger difference is a disagreement
 SAMPLES = 200
 UNLIMITED = {"revolute": math.pi, "prismatic": 0.5}
 
