@@ -79,9 +79,9 @@ class Browser:
                     self.tab.apply(payload, buffers)
                     for m in payload["messages"]:  # (Tab keeps inputs only: markdown has no value)
                         if m["type"] == "GuiMarkdownMessage":
-                            self.texts[m["uuid"]] = m["props"].get("content", "")
+                            self.texts[m["uuid"]] = m["props"].get("_markdown", "")
                         elif m["type"] == "GuiUpdateMessage" and m["uuid"] in self.texts:
-                            self.texts[m["uuid"]] = m["updates"].get("content", self.texts[m["uuid"]])
+                            self.texts[m["uuid"]] = m["updates"].get("_markdown", self.texts[m["uuid"]])
                         elif m["type"] == "GuiRemoveMessage":
                             self.texts.pop(m["uuid"], None)
         except websockets.exceptions.ConnectionClosed:
@@ -231,12 +231,13 @@ async def _run_bc(sport: int, tport: int, code: str, data: str, session: str) ->
     lo, hi = slider[0]["props"]["min"], slider[0]["props"]["max"]
     for k in range(TEACHER_MOVES):
         marks = [len(s.arrivals) for s in students]
-        t0 = await teacher.set(slider[0]["uuid"], float(0.5 * (lo + hi) + 0.25 * (hi - lo) * np.sin(0.5 * k)))
+        value = 0.5 * (lo + hi) + 0.25 * (hi - lo) * np.sin(0.5 * k + 0.3)  # never the value it has
+        t0 = await teacher.set(slider[0]["uuid"], float(value))
         deadline = t0 + TIMEOUT_S
         while time.perf_counter() < deadline and any(len(s.arrivals) == m for s, m in zip(students, marks)):
             await asyncio.sleep(0.002)
         got = [s.arrivals[m] for s, m in zip(students, marks) if len(s.arrivals) > m]
-        lags.append(max(got) - t0 if len(got) == len(students) else float("inf"))
+        lags.append(max(got) - t0 if len(got) == len(students) else TIMEOUT_S)  # a student got nothing: 5 s
         await asyncio.sleep(max(0.0, MOVE_EVERY_S - (time.perf_counter() - t0)))
     # (c): the teacher opens the twists lesson and asks its first exercise, the same numbers for all
     for s in [teacher, *students]:
@@ -313,6 +314,7 @@ def table():
             "yes" if a95 <= TARGETS["a_p95_ms"] else "no",
         ],
         ["(a) moves answered per second", round(a["answered"] / DRAG_S), "", ""],
+        ["(b) moves some student got no frame of within 5 s", sum(x >= 1e3 * TIMEOUT_S for x in lag_ms), "0", ""],
         ["(b) teacher's move to the last student's frame, median (ms)", round(_percentile(lag_ms, 50), 1), "", ""],
         [
             "(b) the same, p95 (ms)",

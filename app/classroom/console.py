@@ -282,10 +282,15 @@ class TeacherRole:
     def _show_counts(self, page) -> None:
         joined, following = self.session.counts()
         url = self.student_urls[0] if self.student_urls else ""
-        page._class_status.content = (
+        text = (
             f"**{joined}** joined · **{following}** following · join code **{self.session.code}**  \n"
             f"students open {html.escape(url)}"
         )
+        q = self.session.question
+        if q is not None:
+            r = self.session.results(q.qid)
+            text += f"  \nquestion: **{r.answered}** of {r.joined} answered · **{r.right}** right (the console has more)"
+        page._class_status.content = text
 
     def close(self) -> None:
         self._closed.set()
