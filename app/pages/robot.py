@@ -11,6 +11,8 @@ Each part builds its controls and nodes once and takes its share of every redraw
 from __future__ import annotations
 
 import math
+import threading
+from collections import OrderedDict
 
 import numpy as np
 
@@ -18,6 +20,7 @@ import screwcore as sc
 from screwcore import geometry
 from screwcore.robots.configuration import Configuration, configuration
 from screwcore.robots.extent import bounds
+from screwcore.robots.singularity import singularity_report_from_jacobian
 
 from .. import viser_adapter
 from ..page import Page, register_page
@@ -60,6 +63,40 @@ class RobotState:
             lo, hi, shortest = box
             self.segment = geometry.clip_line(self.axis.point, self.axis.direction, lo, hi, min_length=shortest)
         self.parts: dict = {}
+        self.report = None  # singularity_report of J_s at this θ
+
+
+_SHARED: OrderedDict = OrderedDict()  # (the robot's screws, home, joints; θ; body) -> (configuration, report)
+_SHARED_MAX = 64
+_SHARED_LOCK = threading.Lock()
+
+
+def shared_configuration(robot: sc.Robot, theta: np.ndarray, body: bool):
+    """configuration(robot, θ) and its singularity report, computed once for every tab of this process that
+    shows the same robot at the same θ (the students following a teacher all do); the arrays are read-only."""
+    key = (
+        robot.screws.tobytes(),
+        robot.home.tobytes(),
+        tuple(robot.joint_names),  # (the report names the joints)
+        tuple(robot.joint_types),
+        np.asarray(theta, float).tobytes(),
+        bool(body),
+    )
+    with _SHARED_LOCK:
+        hit = _SHARED.get(key)
+        if hit is not None:
+            _SHARED.move_to_end(key)
+            return hit
+    chain = configuration(robot, theta, body=body)
+    report = singularity_report_from_jacobian(robot, chain.J_s, singular_values=chain.singular_values, rank=chain.rank)
+    for a in vars(chain).values():
+        if isinstance(a, np.ndarray):
+            a.flags.writeable = False
+    with _SHARED_LOCK:
+        _SHARED[key] = (chain, report)
+        while len(_SHARED) > _SHARED_MAX:
+            _SHARED.popitem(last=False)
+    return chain, report
 
 
 @register_page
@@ -228,7 +265,7 @@ class RobotPage(Page):
 
     def compute(self) -> RobotState:
         """Everything from screwcore for the sliders' current values (draws nothing)."""
-        chain = configuration(self.robot, self.theta, body=self.chain.mode == "body")
+        chain, report = shared_configuration(self.robot, self.theta, self.chain.mode == "body")
         V = geometry.twist_from_rates(chain.J_s, self.rates)
         if not np.any(np.abs(V) > 1e-12):
             state = RobotState(chain, None)
@@ -240,6 +277,7 @@ class RobotPage(Page):
                     V, near=(box[0] + box[1]) / 2, extent=self.field_extent.value, density=int(self.field_density.value)
                 )
             state = RobotState(chain, V, field, box)
+        state.report = report
         for part in self.parts:
             state.parts[part] = part.compute(state)
         return state

@@ -20,7 +20,6 @@ from screwcore import geometry
 from screwcore.robots import RobotFileError, example_robots, lint, pose_error
 from screwcore.robots.compare import compare_robots
 from screwcore.robots.configuration import axis_points, configuration
-from screwcore.robots.singularity import singularity_report_from_jacobian
 
 from ..primitives import FrameView, ScrewAxesView, palette
 from ..primitives.reference_frame import ReferenceFrameView
@@ -228,7 +227,7 @@ class JacobianPart(Part):
         q = np.einsum("nij,nj->ni", c.frames[:n, :3, :3], self.axis_points) + c.frames[:n, :3, 3]
         if body:
             q = geometry.to_frame(c.T, q)
-        report = singularity_report_from_jacobian(self.robot, c.J_s, singular_values=c.singular_values, rank=c.rank)
+        report = state.report  # (computed with the configuration, once for the tabs that show the same θ)
         return JacobianState(J=J, omega=J[:3].T.copy(), q=q, report=report)
 
     def marks(self, state) -> list[str]:

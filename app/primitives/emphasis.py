@@ -17,7 +17,7 @@ def emphasize(scene, factor: float) -> int:
         if isinstance(handle, viser.LabelHandle):
             handle.font_screen_scale = float(handle.font_screen_scale) * factor
         elif isinstance(handle, viser.LineSegmentsHandle):
-            handle.line_width = float(handle.line_width) * factor
+            handle.thickness = float(handle.thickness) * factor  # (in its own units, world or screen)
         else:
             continue
         changed += 1
