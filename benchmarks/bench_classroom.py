@@ -248,8 +248,10 @@ async def _run_bc(sport: int, tport: int, code: str, data: str, session: str) ->
     await _click(teacher, "Ask the class")
     fields = []
     for s in students:
-        answer = await s.wait_for(lambda s=s: s.find("GuiTextMessage", (), "answer"))
-        submit = s.find("GuiButtonMessage", (), "Submit")
+        await s.wait_for(
+            lambda s=s: s.find("GuiTextMessage", (), "answer") and s.find("GuiButtonMessage", (), "Submit")
+        )
+        answer, submit = s.find("GuiTextMessage", (), "answer"), s.find("GuiButtonMessage", (), "Submit")
         fields.append((s, answer[0]["uuid"], submit[0]["uuid"]))
     t0 = time.perf_counter()
     for s, a, _ in fields:

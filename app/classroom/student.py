@@ -49,6 +49,7 @@ class Tab:
     following: bool = True
     seed: int = field(default_factory=lambda: secrets.randbelow(2**31))  # "fresh numbers each"
     panel: object = None
+    shown: tuple = ()  # (following, locked) as the class panel shows them
     question: object = None  # the QuestionView shown in this tab
 
 
@@ -217,8 +218,8 @@ class StudentRole:
     def _apply_now(self, tab: Tab, state: dict) -> None:
         before = self.app.page(tab.client)
         page = follow.apply_state(self.app, tab.client, state)
-        if page is before and page is not None:
-            self._show_status(tab)  # a new page was decorated when it opened
+        if page is before and page is not None and tab.shown != (tab.following, self.locked):
+            self._show_status(tab)  # (a new page was decorated when it opened)
         camera = state.get("camera")
         if camera:
             try:
@@ -250,6 +251,7 @@ class StudentRole:
         if viser_adapter.is_removed(status):
             return
         following = tab.following or self.locked
+        tab.shown = (tab.following, self.locked)
         who = html.escape(tab.name)
         if following:
             text = f"**{who}**, you are following the teacher" + (" (the teacher is leading)" if self.locked else "")
