@@ -76,6 +76,10 @@ class App:
     def url(self) -> str:
         return f"http://{self.host}:{self.port}"
 
+    def nav_button(self, client):
+        """The tab's Home button (None on the home page)."""
+        return self._nav.get(client.client_id)
+
     def learner(self, client) -> Learner:
         """The tab's learner."""
         return self.learners.of(client)

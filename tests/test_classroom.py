@@ -77,8 +77,9 @@ def test_students_follow_the_teachers_page_and_values(room):
             a, b = viser_adapter.node_state(t_nodes[name]), viser_adapter.node_state(s_nodes[name])
             if hasattr(a.props, "points"):
                 assert np.array_equal(a.props.points, b.props.points), name
-    # followers' controls are disabled; the teacher's are not
+    # followers' controls (and their Home button) are disabled; the teacher's are not
     assert all(h.disabled for h in follow.controls(students.page(tabs[0])).values())
+    assert students.nav_button(tabs[0]).disabled
     assert not pitch.disabled
 
 

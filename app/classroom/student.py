@@ -263,6 +263,9 @@ class StudentRole:
         rejoin.visible = not following
         for _, handle in viser_adapter.gui_inputs(page.panel):
             handle.disabled = following
+        nav = self.app.nav_button(tab.client)
+        if nav is not None:
+            nav.disabled = following  # a follower goes where the teacher goes
 
     # -- the question put to the class ---------------------------------------------------------------------
     def _question(self) -> tuple[Question, int] | None:
