@@ -164,13 +164,14 @@ class App:
                     if nav is not None:
                         nav.remove()
                     raise
+                with self._lock:
+                    if nav is not None:
+                        self._nav[cid] = nav
                 for decorate in self.decorators:  # e.g. a classroom's panel on every page of a tab
                     decorate(client, page)
             self._aim(client, page)
             with self._lock:
                 self.pages[cid] = page
-                if nav is not None:
-                    self._nav[cid] = nav
             return page
 
     @staticmethod
