@@ -26,14 +26,17 @@ def _plain(value):
 
 
 def controls(page) -> dict[str, object]:
-    """path -> handle of the page's followed controls."""
-    return dict(viser_adapter.gui_inputs(page.panel))
+    """path -> handle of the page's followed controls (found once per page: a page builds its panel once)."""
+    found = getattr(page, "_followed_controls", None)
+    if found is None:
+        found = page._followed_controls = dict(viser_adapter.gui_inputs(page.panel))
+    return found
 
 
 def page_state(page) -> dict:
     """The state of the page open in a tab."""
     values = {}
-    for path, handle in viser_adapter.gui_inputs(page.panel):
+    for path, handle in controls(page).items():
         v = _plain(handle.value)
         if v is not None:
             values[path] = v

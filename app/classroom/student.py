@@ -22,7 +22,7 @@ import viser
 
 from .. import viser_adapter
 from ..extensions import Question, questions_for
-from ..page import PAGES, Page, guarded, register_page
+from ..page import PAGES, Page, guarded, notify_error, register_page
 from . import follow
 from .hub import HubLink
 
@@ -212,8 +212,11 @@ class StudentRole:
         key = state.get("page")
         if key not in PAGES or not PAGES[key].shared or not self.is_joined(tab.client):
             return  # (a tab that went away meanwhile is not followed)
-        run = guarded(tab.client, lambda: self._apply_now(tab, state), title="Could not follow the teacher")
-        run()
+        try:  # (the control's own callback sends what it drew; no second flush here)
+            self._apply_now(tab, state)
+        except Exception as exc:
+            log.exception("following the teacher failed in tab %s", tab.client.client_id)
+            notify_error(tab.client, "Could not follow the teacher", exc)
 
     def _apply_now(self, tab: Tab, state: dict) -> None:
         before = self.app.page(tab.client)
@@ -261,7 +264,7 @@ class StudentRole:
         explore.visible = following
         explore.disabled = self.locked
         rejoin.visible = not following
-        for _, handle in viser_adapter.gui_inputs(page.panel):
+        for handle in follow.controls(page).values():
             handle.disabled = following
         nav = self.app.nav_button(tab.client)
         if nav is not None:

@@ -103,9 +103,13 @@ class RobotMenuPart(Part):
             return None
 
     def menu_key(self) -> str:
-        """This robot's entry in the menu: its shipped or example name, else its own name (edited, uploaded)."""
-        key = None if self.page.original is not None else (self.shipped_key() or self.example_key())
-        return key or self.robot.name
+        """This robot's entry in the menu: its shipped or example name, else its own name (edited, uploaded).
+        Found once per page (it looks through the shipped and example files)."""
+        cached = getattr(self, "_menu_key", None)
+        if cached is None or cached[0] is not self.robot:
+            key = None if self.page.original is not None else (self.shipped_key() or self.example_key())
+            cached = self._menu_key = (self.robot, key or self.robot.name)
+        return cached[1]
 
     def switch_robot(self) -> None:
         key = self.menu.value
