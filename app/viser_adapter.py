@@ -11,6 +11,7 @@
   life cycle and the tests read of a handle.
 - `on_update(handle, from_browser, from_server)`: one callback that viser awaits on its event loop for a change
   made in a browser and calls at once, in the assigning thread, for an assignment made on the server.
+- `reconnect(server, client)`: close a tab's connection so that its browser connects again.
 - `gui_inputs(container)`: every value control below a GUI folder, by the path of labels above it.
 - `sharing_port()`: servers started inside it bind with SO_REUSEPORT, so that several worker processes listen
   on one host:port (screwlab.workers).
@@ -209,6 +210,19 @@ def stop_server(server: viser.ViserServer, timeout: float = 5.0) -> None:
     for t in threads:
         if t is not threading.current_thread():
             t.join(timeout)
+
+
+def reconnect(server: viser.ViserServer, client) -> bool:
+    """Close one tab's websocket (code 1013, "try again later"); its browser reconnects by itself (viser's
+    client does after any close). False when the connection is not there."""
+    infra = getattr(server, "_websock_server", None)
+    conn = getattr(infra, "_live_connections", {}).get(client.client_id)
+    if conn is None:
+        return False
+    import asyncio
+
+    asyncio.run_coroutine_threadsafe(conn.close(1013, "rebalancing"), server.get_event_loop())
+    return True
 
 
 def is_removed(handle) -> bool:

@@ -202,8 +202,15 @@ def measure_a() -> dict:
 
 # -- (b) and (c) -------------------------------------------------------------------------------------------
 async def _join(port: int, name: str, code: str) -> Browser:
-    b = await Browser.open(port)
-    await b.wait_for(lambda: b.find("GuiTextMessage", ("your name",)) and b.find("GuiButtonMessage", (), "Join"))
+    while True:  # as a browser does, connect again when a busy worker sends the tab back
+        b = await Browser.open(port)
+        await b.wait_for(
+            lambda b=b: (
+                b.reader.done() or (b.find("GuiTextMessage", ("your name",)) and b.find("GuiButtonMessage", (), "Join"))
+            )
+        )
+        if not b.reader.done():
+            break
     await b.set(b.find("GuiTextMessage", ("your name",))[0]["uuid"], name)
     await b.set(b.find("GuiTextMessage", ("join code",))[0]["uuid"], code)
     await b.set(b.find("GuiButtonMessage", (), "Join")[0]["uuid"], True)

@@ -58,8 +58,27 @@ def classroom(tmp_path):
             proc.kill()
 
 
+def _connect(port: int, storage: dict, page: str = "") -> FakeBrowser:
+    """A tab on the join page (or, with `page`, showing a markdown with that text); as a browser does, it
+    connects again when a busy worker sends it back."""
+
+    def arrived(b):
+        return any(page in m for m in b.markdown()) if page else b.find("text", "your name")
+
+    deadline = time.monotonic() + T
+    while time.monotonic() < deadline:
+        b = FakeBrowser(port, storage=storage)
+        try:
+            wait_for(lambda b=b: arrived(b) or not _alive(b), timeout=T)
+        except TimeoutError:
+            break
+        if _alive(b):
+            return b
+    raise TimeoutError("no page")
+
+
 def _join(port: int, storage: dict, name: str, code: str) -> FakeBrowser:
-    b = FakeBrowser(port, storage=storage)
+    b = _connect(port, storage)
     (field,) = wait_for(lambda: b.find("text", "your name"), timeout=T)
     (code_field,) = b.find("text", "join code")
     b.set_value(field["uuid"], name)
@@ -119,8 +138,7 @@ def test_a_killed_student_worker_comes_back_with_its_students(classroom):
         wait_for(lambda: _joined(teacher) == 4 - len(lost), timeout=T)  # the console keeps counting
         wait_for(lambda: (c := _children(proc.pid)) and len(c) == 2 and victim not in c, timeout=T)
         for i in lost:  # the browser reconnects (a new tab on a live worker) and joins again by itself
-            b = FakeBrowser(sport, storage=storages[i])
-            wait_for(lambda b=b: any("following the teacher" in m for m in b.markdown()), timeout=T)
+            b = _connect(sport, storages[i], page="following the teacher")
             students[i] = b
         wait_for(lambda: _joined(teacher) == 4, timeout=T)
     finally:
@@ -170,3 +188,22 @@ def test_the_session_report_is_written_as_csv(classroom):
         timeout=120,
     )
     assert missing.returncode == 2 and session in missing.stderr
+
+
+def test_new_tabs_keep_the_workers_even(classroom):
+    """The kernel spreads connections over the workers at random; a worker with two more tabs than the other
+    sends a new one back (its browser connects again), so 12 tabs connected one after another end split 6 and 6."""
+    proc, _, sport, tport, _, _ = classroom
+    teacher = FakeBrowser(tport)
+    workers = wait_for(lambda: (c := _children(proc.pid)) and len(c) == 2 and c, timeout=T)
+    time.sleep(2.0)  # both workers have told the teacher's process how many tabs they serve
+    tabs = []
+    try:
+        for _ in range(12):
+            tabs.append(_connect(sport, {}))
+            time.sleep(0.3)  # (the other worker's count reaches this one through the teacher's process)
+        counts = [len(_peer_ports(w, sport)) for w in workers]
+        assert sum(counts) == 12 and max(counts) - min(counts) <= 1, counts
+    finally:
+        for b in [teacher, *tabs]:
+            b.close()

@@ -74,6 +74,8 @@ class StudentRole:
         app.gate = lambda client, key: key == "join" or self.is_joined(client)
         app.decorators.append(self._decorate)
         app.server.on_client_disconnect(self._gone)
+        app.server.on_client_connect(self._arrived)
+        self.load: dict[str, int] = {}  # worker -> its connected tabs, as the teacher's process last heard
         self.link = None
         self.link = HubLink.from_env(link_env if link_env is not None else os.environ, self.on_message, self._hello)
         self._applier = threading.Thread(target=self._apply_loop, daemon=True, name="classroom-follow")
@@ -97,12 +99,35 @@ class StudentRole:
                 for cid, t in self.tabs.items()
                 if t.joined
             ]
-        self.send({"t": "roster", "worker": self.worker, "students": students})
+        tabs = len(self.app.server.get_clients())
+        self.send({"t": "roster", "worker": self.worker, "students": students, "tabs": tabs})
+
+    def _arrived(self, client) -> None:
+        """A new tab: keep the workers even. The kernel spreads connections over the workers at random (25
+        and 15 of 40 were seen), and the teacher's every move is redrawn in every follower's worker, so the
+        busiest worker sets how long the last student waits. A tab arriving at a worker with at least two
+        more tabs than another is sent back before it joins: its browser reconnects by itself (viser's client
+        does) and lands on a worker again."""
+        tabs = len(self.app.server.get_clients())
+        others = [n for w, n in self.load.items() if w != self.worker]
+        if others and tabs >= min(others) + 2 and not self.is_joined(client):
+            log.info(
+                "worker %s has %d tabs, another %d: tab %s is sent to reconnect",
+                self.worker,
+                tabs,
+                min(others),
+                client.client_id,
+            )
+            viser_adapter.reconnect(self.app.server, client)
+            return
+        self.send_roster()
 
     def on_message(self, message: dict) -> None:
         kind = message["t"]
         if kind == "session":
             self.session = message
+        elif kind == "load":
+            self.load = {str(w): int(n) for w, n in message.get("workers", {}).items()}
         elif kind == "state":
             with self._wake:
                 self.state = message
@@ -134,9 +159,8 @@ class StudentRole:
 
     def _gone(self, client) -> None:
         with self._lock:
-            tab = self.tabs.pop(client.client_id, None)
-        if tab is not None and tab.joined:
-            self.send_roster()
+            self.tabs.pop(client.client_id, None)
+        self.send_roster()  # (the other workers' balance counts this worker's tabs)
 
     def join(self, client, name: str, code: str, pin: str = "", remembered: bool = False) -> None:
         """Join the class as `name` with the session's code (ValueError, shown to that tab, otherwise). The
