@@ -10,6 +10,7 @@ from __future__ import annotations
 import argparse
 import contextlib
 import io
+import ipaddress
 import signal
 import sys
 import time
@@ -84,8 +85,30 @@ def say_records(records, out) -> None:
         print(f"screwlab: learner records in {records.path}", file=out, flush=True)
 
 
+def local_only(host: str) -> bool:
+    """Does binding `host` keep the server on this machine (a loopback address or name)?"""
+    if str(host).lower() in ("localhost", "localhost.localdomain", "ip6-localhost"):
+        return True
+    try:
+        return ipaddress.ip_address(str(host).strip("[]")).is_loopback
+    except ValueError:
+        return False
+
+
+def exposure_warning(host: str, port: int) -> str | None:
+    """What to tell the user when the server can be reached from other machines (None when it cannot)."""
+    if local_only(host):
+        return None
+    where = "every network interface" if str(host) in ("0.0.0.0", "::", "") else f"{host}"
+    return (
+        f"screwlab: warning: serving on {where}: anyone on the network who can reach this machine on port "
+        f"{port} can open the app and use its controls. Use --host 127.0.0.1 to keep it on this machine."
+    )
+
+
 def start(args: argparse.Namespace, start: str = "home", params: dict | None = None, out=None):
-    """Start the App and print its URL (and the port actually used, when the asked one was busy)."""
+    """Start the App and print its URL (and the port actually used, when the asked one was busy), and who
+    can reach it when that is more than this machine."""
     from .server import App
 
     out = out or sys.stdout
@@ -99,6 +122,9 @@ def start(args: argparse.Namespace, start: str = "home", params: dict | None = N
     if args.port not in (0, app.port):
         print(f"screwlab: port {args.port} is busy; using port {app.port} instead", file=out, flush=True)
     print(f"screwlab: serving {start} on {app.url}  (Ctrl-C to stop)", file=out, flush=True)
+    warning = exposure_warning(args.host, app.port)
+    if warning:
+        print(warning, file=out, flush=True)
     return app
 
 
@@ -147,6 +173,9 @@ def serve(args: argparse.Namespace, start_page: str = "home", params: dict | Non
             if args.port not in (0, server.port):
                 print(f"screwlab: port {args.port} is busy; using port {server.port} instead", flush=True)
             print(f"screwlab: serving {start_page} on {url}  ({count} worker processes; Ctrl-C to stop)", flush=True)
+            warning = exposure_warning(args.host, server.port)
+            if warning:
+                print(warning, flush=True)
         while True:
             time.sleep(3600)
     except KeyboardInterrupt:

@@ -17,6 +17,7 @@ import secrets
 import threading
 import unicodedata
 
+from .markup import break_autolinks
 from .records import Learner, Records
 
 log = logging.getLogger("screwlab")
@@ -40,8 +41,8 @@ def printable(text: str) -> str:
 
 def markdown_text(text: str) -> str:
     """Learner text for a GUI markdown element, shown as the characters typed: control characters as
-    escapes, Markdown punctuation backslash-escaped, HTML escaped."""
-    return html.escape(_MARKDOWN.sub(r"\\\1", printable(text)), quote=True)
+    escapes, Markdown punctuation backslash-escaped, HTML escaped, bare URLs kept from becoming links."""
+    return break_autolinks(html.escape(_MARKDOWN.sub(r"\\\1", printable(text)), quote=True))
 
 
 def new_key() -> str:

@@ -1,18 +1,25 @@
-"""The App: one viser server, one Page per browser tab, one learner per tab (the records')."""
+"""The App: one viser server, one Page per browser tab, one learner per tab (the records').
+
+The server refuses websockets from a foreign Origin, checks every value and upload a tab sends against the
+control's own bounds (screwlab.viser_guard, screwlab.controls), and closes a tab's page when the tab goes
+away, whenever that happens (also while the page is still being built).
+"""
 
 from __future__ import annotations
 
 import contextlib
 import logging
 import threading
+import time
 from typing import Any
 
 import viser
 
-from . import viser_adapter
+from . import viser_adapter, viser_guard
 from .learners import Learners
 from .page import PAGES, Page, guarded, notify_error
 from .records import Learner, Records
+from .robot_upload import MAX_BYTES as MAX_UPLOAD_BYTES
 
 log = logging.getLogger("screwlab")
 
@@ -54,9 +61,17 @@ class App:
         self.records.subscribe(lambda _: self._tell_everyone())
         with viser_adapter.sharing_port() if share_port else contextlib.nullcontext():  # one of several workers
             self.server = viser.ViserServer(host=host, port=port, verbose=verbose)
+        try:
+            names = viser_guard.machine_names() | {str(host).lower()}
+            viser_guard.install_origin_check(self.server, names)
+            viser_guard.guard_gui(self.server.gui, self._refuse, MAX_UPLOAD_BYTES, self._touch)
+        except Exception:
+            self.server.stop()
+            raise
         self.pages: dict[int, Page] = {}
         self._nav: dict[int, Any] = {}
         self._opening: dict[int, threading.Lock] = {}
+        self._last_input: dict[int, float] = {}
         self._lock = threading.Lock()
         self.decorators: list = []  # fn(client, page), called after a page opens in a tab (in its atomic batch)
         self.gate = None  # fn(client, key) -> bool: may this tab open that page (None: every tab, every page)
@@ -106,12 +121,18 @@ class App:
         client.gui.configure_theme(show_share_button=False, control_width=control_width)
 
     def _on_connect(self, client: viser.ClientHandle) -> None:
+        viser_guard.guard_gui(client.gui, self._refuse, MAX_UPLOAD_BYTES, self._touch)
+        self._last_input[client.client_id] = time.monotonic()
+        client.camera.on_update(lambda _: self._touch(client.client_id))
         self._theme(client, "medium")
         client.scene.configure_environment_map(None)
         try:
             self.learners.identify(client)  # (a pool thread: it may wait for the browser's answer)
         except Exception:
             log.exception("could not find the learner of client %s", client.client_id)
+        if not self._connected(client):  # the tab closed while its learner was being found
+            self._forget(client.client_id)
+            return
         self._tell(client)
         try:
             self.open(client, self.start, **self.start_params)
@@ -122,12 +143,38 @@ class App:
                 self.open(client, "home")
 
     def _on_disconnect(self, client: viser.ClientHandle) -> None:
+        self._forget(client.client_id)
+
+    def _forget(self, cid: int) -> None:
+        """Drop and close what a tab that has gone away left (its page stops its animations)."""
         with self._lock:
-            self.pages.pop(client.client_id, None)
-            self._nav.pop(client.client_id, None)
-            self._opening.pop(client.client_id, None)
-            self._told.pop(client.client_id, None)
-        self.learners.drop(client.client_id)
+            page = self.pages.pop(cid, None)
+            self._nav.pop(cid, None)
+            self._opening.pop(cid, None)
+            self._told.pop(cid, None)
+            self._last_input.pop(cid, None)
+        self.learners.drop(cid)
+        if page is not None:
+            page.close()
+
+    def _connected(self, client) -> bool:
+        """Is this tab still there? (A stand-in object for a tab, as tests use, always is.)"""
+        return not isinstance(client, viser.ClientHandle) or client.client_id in self.server.get_clients()
+
+    def _touch(self, cid: int) -> None:
+        if cid in self._last_input:  # (a tab that has gone is not added back)
+            self._last_input[cid] = time.monotonic()
+
+    def idle_seconds(self, client: viser.ClientHandle | int) -> float:
+        """Seconds since the tab last sent a control value, an upload or a camera move."""
+        cid = client if isinstance(client, int) else client.client_id
+        last = self._last_input.get(cid)
+        return 0.0 if last is None else time.monotonic() - last
+
+    def _refuse(self, cid: int, title: str, body: str) -> None:
+        client = self.server.get_clients().get(cid)
+        if client is not None:
+            notify_error(client, title, body)
 
     def page(self, client: viser.ClientHandle | int) -> Page | None:
         """The page open in a tab."""
@@ -172,6 +219,9 @@ class App:
             self._aim(client, page)
             with self._lock:
                 self.pages[cid] = page
+                gone = not self._connected(client)  # viser forgets a tab before it says so: see _forget
+            if gone:  # the tab closed while its page was being built
+                self._forget(cid)
             return page
 
     @staticmethod

@@ -4,7 +4,9 @@ It speaks viser's subprotocol (`viser-v<version>`), sends the ViewerCameraMessag
 first (viser only then calls on_client_connect), reads (and counts) whatever the server sends, keeps the
 GUI it was sent (`gui`, `find`) and the notifications, and answers localStorage requests from `storage`
 (a dict shared by the FakeBrowsers that stand for tabs of one browser; None for a browser whose storage
-is blocked).
+is blocked). With record=True it also keeps the GUI, notification and file-transfer messages in order
+(`messages`), for tests that read exactly what a tab was told; `origin`, `headers` and `address` shape its
+handshake as a page from some site would, and `upload` sends a file as the panel's upload button does.
 """
 
 from __future__ import annotations
@@ -63,10 +65,14 @@ def decode_frame(frame: bytes) -> tuple[dict, list[memoryview]]:
 
 
 _NO_STORAGE = "The operation is insecure."  # what a browser with blocked storage answers
+KEPT = ("Gui", "Notification", "RemoveNotification", "FileTransfer")  # what a recording FakeBrowser keeps
 
 
 class FakeBrowser:
-    """One websocket connection to a viser server on 127.0.0.1:port, run on its own thread."""
+    """One websocket connection to a viser server on 127.0.0.1:port, run on its own thread.
+
+    origin / headers: what the handshake sends (a real browser always sends its page's Origin); address: the
+    IP to connect to when `host` is a name (as a browser does once a name resolves to this machine)."""
 
     def __init__(
         self,
@@ -75,8 +81,15 @@ class FakeBrowser:
         timeout: float = 10.0,
         storage: dict[str, str] | None = ...,
         answer_storage: bool = True,
+        record: bool = False,
+        origin: str | None = None,
+        headers: dict | None = None,
+        address: str | None = None,
     ):
         self.url = f"ws://{host}:{port}"
+        self.origin, self.headers, self.address, self.record = origin, dict(headers or {}), address, record
+        self.messages: list[dict] = []  # with record=True: the GUI, notification and transfer messages, in order
+        self.closed = threading.Event()
         self.storage: dict[str, str] | None = {} if storage is ... else storage
         self.answer_storage = answer_storage  # False: a browser that never answers a localStorage request
         self.gui: dict[str, dict] = {}  # uuid -> {"type", "label", "value", "container", "props"}
@@ -102,12 +115,19 @@ class FakeBrowser:
     async def _main(self) -> None:
         try:
             self._ws = await connect(
-                self.url, subprotocols=[f"viser-v{viser.__version__}"], max_size=None, close_timeout=0.2
+                self.url,
+                subprotocols=[f"viser-v{viser.__version__}"],
+                max_size=None,
+                close_timeout=0.2,
+                origin=self.origin,
+                additional_headers=self.headers or None,
+                **({"host": self.address} if self.address else {}),
             )
             await self._ws.send(msgspec.msgpack.encode(CAMERA))
         except BaseException as exc:  # reported to the constructor
             self._error = exc
             self._ready.set()
+            self.closed.set()
             return
         self._ready.set()
         try:
@@ -116,8 +136,17 @@ class FakeBrowser:
                 self.messages_received += 1
                 for m in decode_frame(raw)[0]["messages"]:
                     await self._apply(m)
+                    if self.record and str(m.get("type", "")).startswith(KEPT):
+                        self.messages.append(m)
         except websockets.exceptions.ConnectionClosed:
             pass
+        finally:
+            self.closed.set()
+
+    @property
+    def close_code(self) -> int | None:
+        """The close code the server sent, once the connection is closed."""
+        return None if self._ws is None else self._ws.close_code
 
     async def _apply(self, m: dict) -> None:
         t = m["type"]
@@ -187,8 +216,51 @@ class FakeBrowser:
         asyncio.run_coroutine_threadsafe(self._ws.send(data), self._loop).result(5)
 
     def set_gui(self, handle, value) -> None:
-        """Change a GUI input (or click a button with value=True) as the browser's panel would."""
-        self.send({"type": "GuiUpdateMessage", "uuid": viser_adapter.gui_uuid(handle), "updates": {"value": value}})
+        """Change a GUI input (or click a button with value=True) as the browser's panel would. `handle` is a
+        server-side GUI handle or the uuid of a control."""
+        uuid = handle if isinstance(handle, str) else viser_adapter.gui_uuid(handle)
+        self.send({"type": "GuiUpdateMessage", "uuid": uuid, "updates": {"value": value}})
+
+    def control(self, label: str, timeout: float = 30.0) -> dict:
+        """The GUI element labelled exactly `label` ("uuid", "type", "label", "value", "container", "props"),
+        waiting up to `timeout` s for it to arrive."""
+
+        def found():
+            with self._gui_lock:
+                return next(({"uuid": u, **e} for u, e in self.gui.items() if e["label"] == label), None)
+
+        try:
+            return wait_for(found, timeout=timeout)
+        except TimeoutError:
+            raise KeyError(f"no control labelled {label!r} among {len(self.gui)} GUI elements") from None
+
+    def notes(self) -> list[tuple[str, str]]:
+        """(title, body) of every notification shown to this tab."""
+        return [(n.get("title", ""), n.get("body", "")) for n in list(self.notifications)]
+
+    def upload(self, uuid: str, name: str, content: bytes, size: int | None = None, part: int = 512 * 1024) -> str:
+        """Send a file to an upload button as viser's panel does (FileTransferStartUpload, then its parts);
+        `size` is the size declared at the start (default: the real one). Returns the transfer id."""
+        import uuid as uuid_module
+
+        transfer = str(uuid_module.uuid4())
+        parts = [content[i : i + part] for i in range(0, len(content), part)]
+        start = {"source_component_uuid": uuid, "transfer_uuid": transfer, "filename": name}
+        self.send(
+            {
+                "type": "FileTransferStartUpload",
+                **start,
+                "mime_type": "application/octet-stream",
+                "part_count": len(parts),
+                "size_bytes": len(content) if size is None else int(size),
+            }
+        )
+        for i, chunk in enumerate(parts):
+            if self.closed.is_set():
+                break
+            message = {"type": "FileTransferPart", "transfer_uuid": transfer, "part_index": i, "content": chunk}
+            self.send({**message, "source_component_uuid": uuid})
+        return transfer
 
     def close(self) -> None:
         """Close the connection; the reading loop then ends and so does the thread."""
@@ -240,10 +312,19 @@ def free_port() -> int:
         return s.getsockname()[1]
 
 
+def _limit_memory(limit: int):
+    def apply() -> None:
+        import resource
+
+        resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
+
+    return apply
+
+
 @contextlib.contextmanager
-def serving(*args: str, timeout: float = 120):
+def serving(*args: str, timeout: float = 120, memory: int | None = None):
     """Run `screwlab ARGS --port P` as a user would (output to a log file) until its page answers on
-    127.0.0.1:P; yield (url, process); stop it."""
+    127.0.0.1:P; yield (url, process); stop it. memory: a limit (bytes of address space) for the process."""
     port = free_port()
     log = open(os.path.join(os.environ.get("TMPDIR", "/tmp"), f"screwlab_app_{port}.log"), "w+")  # noqa: SIM115
     proc = subprocess.Popen(
@@ -252,6 +333,7 @@ def serving(*args: str, timeout: float = 120):
         stdout=log,
         stderr=subprocess.STDOUT,
         env={**os.environ, "PYTHONUNBUFFERED": "1"},
+        preexec_fn=_limit_memory(memory) if memory else None,
     )
     url = f"http://127.0.0.1:{port}/"
     try:

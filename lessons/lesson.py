@@ -12,7 +12,6 @@ current values and `self.t`, by assignment). lessons/README.md has the rules and
 from __future__ import annotations
 
 import threading
-import time
 from collections.abc import Callable
 from typing import Any, ClassVar
 
@@ -40,9 +39,10 @@ class Lesson:
     grid: ClassVar[bool] = True
 
     def __init__(self, scene, gui, root: str = "/lesson", guard: Callable | None = None, animate: bool = False):
-        """animate: ticking *play* runs the motion in a thread (a live tab); without it (tests, the export)
-        the time moves only by set_time. The lesson opens paused: no thread runs until *play* is ticked,
-        and it ends when *play* is unticked or the lesson closes."""
+        """animate: a live tab's lesson, whose *play* runs the motion: the page that shows it calls advance()
+        on the app's clock while *play* is ticked (lessons.pages.LessonPage); without it (tests, the export)
+        the time moves only by set_time and advance. The lesson opens paused: nothing runs until *play* is
+        ticked, and it stops when *play* is unticked or the lesson closes."""
         self.scene = scene
         self.gui = gui
         self.root = root.rstrip("/")
@@ -52,7 +52,7 @@ class Lesson:
         self.closed = False
         self._guard = guard or (lambda fn: fn)
         self._gui_handles: list[Any] = []
-        self._thread: threading.Thread | None = None
+        self.animate = animate
         self.root_frame = scene.add_frame(self.root, show_axes=False)
         if self.grid:
             scene.add_grid(self.name("grid"), width=8.0, height=8.0, cell_size=0.5, section_size=1.0)
@@ -62,8 +62,6 @@ class Lesson:
             if self.duration > 0:
                 self.time_slider = self.slider("time", 0.0, 1.0, 0.005, 0.0, hint="position along the motion")
                 self.playing = self.checkbox("play", False, hint="animate the motion")
-                if animate:
-                    self.playing.on_update(self._guard(lambda _: self._start()))
             self.update()
 
     # -- to override ---------------------------------------------------------------------------
@@ -145,6 +143,8 @@ class Lesson:
     def advance(self, dt: float) -> None:
         """One animation frame, dt seconds on: the time moves on, wrapping round at 1 (or, with play_once,
         stopping there and unticking *play*)."""
+        if self.closed or self.duration <= 0:
+            return
         t = float(self.time_slider.value) + dt / self.duration
         if not self.play_once:
             self.time_slider.value = t % 1.0
@@ -153,30 +153,8 @@ class Lesson:
         if t >= 1.0:
             self.playing.value = False
 
-    def _start(self) -> None:
-        """Start the animation thread (once) if *play* is ticked."""
-        with self.lock:
-            if self.closed or not self.playing.value or self._thread is not None:
-                return
-            self._thread = threading.Thread(target=self._play, name=f"lesson-{self.id}", daemon=True)
-            self._thread.start()
-
-    def _play(self) -> None:
-        dt = self.frame_time
-        while True:
-            time.sleep(dt)
-            with self.lock:
-                if self.closed or not self.playing.value:
-                    self._thread = None  # a later tick starts a new thread
-                    return
-            try:
-                self.advance(dt)
-            except Exception:  # the tab went away mid-update
-                if self.closed:
-                    return
-
     def close(self) -> None:
-        """Stop the animation and remove every node and control this lesson created."""
+        """Remove every node and control this lesson created (advance does nothing after)."""
         with self.lock:
             if self.closed:
                 return

@@ -141,24 +141,6 @@ class ConventionsPage(Page):
         self._open("lesson", id=self.back.id)
 
 
-_open_lessons: dict[int, Lesson] = {}
-_watched_servers: set[int] = set()
-
-
-def _stop_on_disconnect(server, client_id: int, lesson: Lesson) -> None:
-    """Remember the tab's live lesson so its animation thread stops when the tab goes away."""
-    if id(server) not in _watched_servers:
-        _watched_servers.add(id(server))
-
-        def gone(client):
-            old = _open_lessons.pop(client.client_id, None)
-            if old is not None:
-                old.close()
-
-        server.on_client_disconnect(gone)
-    _open_lessons[client_id] = lesson
-
-
 @register_page
 class LessonPage(Page):
     """One lesson: navigation, progress, the text, the scene's controls and the exercises. `exercise` (a key)
@@ -216,8 +198,8 @@ class LessonPage(Page):
                     ExerciseView(self, i, e, expand=i == current) for i, e in enumerate(self.lesson_cls.exercises)
                 ]
         self.show_progress()
-        if app is not None and self.lesson.duration > 0:
-            _stop_on_disconnect(app.server, client.client_id, self.lesson)
+        if self.lesson.duration > 0:  # the animation runs on the app's clock while "play" is ticked
+            self.on(self.lesson.playing, lambda _: self.sync_clock())
         try:
             client.camera.position = self.lesson_cls.camera[0]  # (moves look_at along: set it after)
             client.camera.look_at = self.lesson_cls.camera[1]
@@ -250,9 +232,21 @@ class LessonPage(Page):
     def go_lesson(self, cls: type[Lesson]) -> None:
         self.go("lesson", id=cls.id)
 
+    def sync_clock(self) -> None:
+        """Play the lesson's motion while its "play" checkbox is ticked: a frame every lesson.frame_time s
+        on the app's one clock (a tab left idle for IDLE_PAUSE s pauses it; see Page.start_clock)."""
+        if self.lesson.playing.value and not self.closed:
+            dt = self.lesson.frame_time
+            self.start_clock(dt, lambda: self.lesson.advance(dt), on_idle=self.pause)
+        else:
+            self.stop_clock()
+
+    def pause(self) -> None:
+        self.lesson.playing.value = False
+
     def close(self) -> None:
+        self.closed = True
+        self.stop_clock()
         if self.lesson is not None:
             self.lesson.close()
-            if _open_lessons.get(self.client.client_id) is self.lesson:
-                del _open_lessons[self.client.client_id]
         super().close()

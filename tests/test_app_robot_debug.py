@@ -5,6 +5,7 @@ written out here for the Panda, from Modern Robotics' UR5 numbers (tests/conftes
 
 from __future__ import annotations
 
+import html
 import math
 import re
 import uuid
@@ -208,7 +209,7 @@ def test_singular_ur5_wrist_highlights_the_dependent_joints(app, tab):
     dependent = [i for i in range(6) if tuple(colors[i]) == palette.DEPENDENT]
     assert dependent == [1, 2, 3, 5]
     assert tuple(colors[0]) == palette.ROTATION and tuple(colors[4]) == palette.ROTATION
-    text = p.jacobian_part.text.content
+    text = html.unescape(p.jacobian_part.text.content)  # as shown
     assert "singular" in text and "parallel" in text and "2, 3, 4 and 6" in text
     assert "dependent" in drawn_screws(tab, p.chain).labels[5]
     assert float(re.search(r"σ_min\(J\)\*\* = (\S+)", text).group(1).replace("−", "-")) < 1e-9
@@ -232,10 +233,10 @@ def test_lint_findings_listed_and_offending_joints_red(app, tab, tmp_path):
     f = tmp_path / "bad.yaml"
     f.write_text(BAD)
     p = app.open(tab, "robot", robot=sc.load_robot(str(f)))
-    text = p.lint_part.text.content
-    assert "joint `crooked`" in text and "|ω| = 2" in text and "pitch" in text
-    assert "joint `backwards`" in text and "inverted" in text
-    assert "joint `base`" not in text
+    text = html.unescape(p.lint_part.text.content)  # as shown: the names and messages are escaped Markdown
+    assert "joint <code>crooked</code>" in text and "|ω| = 2" in text and "pitch" in text
+    assert "joint <code>backwards</code>" in text and "inverted" in text
+    assert "joint <code>base</code>" not in text
     drawn = drawn_screws(tab, p.chain)
     colors = drawn.colors
     assert (
@@ -308,20 +309,14 @@ def test_robot_menu_lists_shipped_and_example_robots(app, tab, notes):
     assert not notes
 
 
-def test_upload_names_and_urdf_mesh_paths_stay_inside_the_upload():
-    from screwlab.robot_upload import upload_name, without_mesh_paths
+def test_upload_names_keep_no_directory_and_stay_short():
+    from screwlab.robot_upload import MAX_NAME, upload_name
 
     assert upload_name("../../etc/robot.yaml") == "robot.yaml"
     assert upload_name("C:\\Users\\me\\arm.urdf") == "arm.urdf"
     assert upload_name("..") == "upload"
-    text = (
-        '<robot>\n<link name="a"><visual><geometry>\n<mesh filename="package://pkg/meshes/a.stl"/>\n'
-        "<mesh scale='1 1 1' filename='/abs/path/b.dae'/>\n<mesh filename=\"file:///c.obj\"/>\n"
-        '<mesh filename="../../d.stl"/></geometry></visual></link>\n</robot>\n'
-    )
-    out, n = without_mesh_paths(text)
-    assert n == 4 and out.count("\n") == text.count("\n")
-    assert re.findall(r"filename=['\"]([^'\"]*)", out) == ["a.stl", "b.dae", "c.obj", "d.stl"]
+    long = upload_name("x" * 300 + ".urdf")
+    assert len(long) == MAX_NAME and long.endswith(".urdf")
 
 
 def test_a_joint_slider_re_poses_one_body_node_and_never_resends_meshes(app, tab):

@@ -141,12 +141,14 @@ def test_browser_slider_moves_redraw_on_the_event_loop_and_never_wait_for_a_busy
     assert threads == [loop_thread]
     p.joint_sliders[1].value = -0.3  # assigned on the server: redrawn at once, in the assigning thread
     assert threads[-1] is threading.current_thread() and drawn_at(-0.3)
-    with p.lock:  # another thread inside the page: the browser's move waits in a pool thread ...
+    with p.lock:  # another thread inside the page: the browser's move is left to it (no thread waits) ...
         b.set_gui(p.joint_sliders[1], 0.9)
         _, c2 = app.tab()  # ... and the event loop goes on serving: a second tab opens meanwhile
         assert app.page(c2) is not None and drawn_at(-0.3)
-    wait_for(lambda: drawn_at(0.9))
-    assert threads[-1] not in (loop_thread, threading.current_thread())
+        wait_for(lambda: p.joint_sliders[1].value == 0.9)
+        assert not drawn_at(0.9)
+    assert drawn_at(0.9)  # done by the thread inside as it left
+    assert threads[-1] is threading.current_thread()
 
 
 class _Boom(Page):

@@ -130,24 +130,23 @@ def test_animated_lesson_opens_paused_plays_and_stops_on_close(app):
 
     tab = Tab(app.server, 15)
     page = app.open(tab, "lesson", id="chasles")
-    assert page.lesson._thread is None and not page.lesson.playing.value  # an idle tab costs nothing
+    assert not page.playing and not page.lesson.playing.value  # an idle tab costs nothing
     t0 = page.lesson.time_slider.value
-    page.lesson.playing.value = True
-    thread = page.lesson._thread
-    assert thread is not None and thread.is_alive()
+    page.lesson.playing.value = True  # play: the page's clock moves the lesson on
+    assert page.playing
     deadline = time.time() + 5
     while page.lesson.time_slider.value == t0 and time.time() < deadline:
         time.sleep(0.05)
     assert page.lesson.time_slider.value != t0
-    page.lesson.playing.value = False  # pausing ends the thread
-    thread.join(timeout=2)
-    assert not thread.is_alive() and page.lesson._thread is None
-    page.lesson.playing.value = True  # and playing again starts a new one
-    thread = page.lesson._thread
-    assert thread.is_alive()
+    page.lesson.playing.value = False  # pausing stops the clock
+    assert not page.playing
+    t1 = page.lesson.time_slider.value
+    time.sleep(0.2)
+    assert page.lesson.time_slider.value == t1
+    page.lesson.playing.value = True  # and playing again starts it
+    assert page.playing
     app.open(tab, "home")
-    thread.join(timeout=2)
-    assert not thread.is_alive()
+    assert not page.playing and page.closed
 
 
 def _recording(html: str) -> dict:
@@ -186,19 +185,13 @@ def test_cli_lists_and_exports(tmp_path, capsys):
     assert "no lesson" in capsys.readouterr().err
 
 
-def test_animation_thread_stops_when_the_tab_disconnects(app):
-    from screwlab.lessons import pages
-
+def test_animation_stops_when_the_tab_disconnects(app):
     tab = Tab(app.server, 16)
     page = app.open(tab, "lesson", id="chasles")
     page.lesson.playing.value = True
-    thread = page.lesson._thread
-    assert thread.is_alive()
-    assert pages._open_lessons[16] is page.lesson
-    for cb in list(app.server._client_disconnect_cb):  # what viser runs when the tab goes away
-        cb(tab)
-    thread.join(timeout=2)
-    assert not thread.is_alive()
+    assert page.playing
+    app._forget(16)  # what the app does when viser says the tab went away
+    assert not page.playing and page.closed and app.page(16) is None
 
 
 def test_a_lesson_opens_with_its_needs_and_a_way_to_the_conventions(app):

@@ -25,6 +25,7 @@ import viser
 
 from .. import viser_adapter
 from ..extensions import questions_for
+from ..markup import plain
 from ..page import Page, guarded, register_page
 from ..primitives import emphasis
 from . import follow
@@ -56,7 +57,7 @@ def bars(rows: list[tuple[str, int]], total: int) -> str:
     lines = []
     for label, count in rows:
         width = max(1, round(BAR * count / top))
-        lines.append(f"`{'█' * width}` **{count}** · {html.escape(label)}")
+        lines.append(f"`{'█' * width}` **{count}** · {plain(label)}")
     return "  \n".join(lines)
 
 
@@ -349,7 +350,7 @@ class ConsolePage(Page):
         if hide:
             self.roster.content = f"{len(students)} students joined (names hidden)"
         else:
-            rows = [f"{html.escape(st.name)}{'' if st.following else ' (exploring)'}" for st in students]
+            rows = [f"{plain(st.name)}{'' if st.following else ' (exploring)'}" for st in students]
             self.roster.content = "  \n".join(rows) or "_nobody yet_"
         q = s.question
         if q is None:
@@ -363,11 +364,7 @@ class ConsolePage(Page):
         missing = (
             f"{len(r.missing)} have not answered"
             if hide
-            else (
-                "not answered yet: " + ", ".join(html.escape(n) for n in r.missing)
-                if r.missing
-                else "everyone answered"
-            )
+            else ("not answered yet: " + ", ".join(plain(n) for n in r.missing) if r.missing else "everyone answered")
         )
         self.results.content = f"{head}\n\n**wrong answers**  \n{bars(r.wrong, r.answered)}\n\n{missing}"
 

@@ -22,6 +22,7 @@ import viser
 
 from .. import viser_adapter
 from ..extensions import Question, questions_for
+from ..markup import plain
 from ..page import PAGES, Page, guarded, notify_error, register_page
 from . import follow
 from .hub import HubLink
@@ -279,7 +280,7 @@ class StudentRole:
             return
         following = tab.following or self.locked
         tab.shown = (tab.following, self.locked)
-        who = html.escape(tab.name)
+        who = plain(tab.name)
         if following:
             text = f"**{who}**, you are following the teacher" + (" (the teacher is leading)" if self.locked else "")
         else:

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import math
-import threading
 
 import numpy as np
 
@@ -70,9 +69,6 @@ class TwistPlayground(Page):
         self.field_view = VelocityFieldView(self.scene, self.name("field"), extent=extent, density=density)
         self.motion_view = ScrewMotionView(self.scene, self.name("motion"))
         self.V: np.ndarray | None = None
-        self._playing = threading.Event()
-        self._stop = threading.Event()
-        self._player: threading.Thread | None = None
 
         for h in (self.direction, self.point, self.pitch, self.infinite, self.magnitude):
             self.on(h, lambda _: self.update_screw())
@@ -152,24 +148,14 @@ class TwistPlayground(Page):
 
     # -- play ------------------------------------------------------------------------------------------
     def toggle_play(self) -> None:
-        if self._playing.is_set():
-            self._playing.clear()
+        if self.playing:
+            self.stop_clock()
             self.play.label = "Play"
             return
-        self._playing.set()
         self.play.label = "Pause"
-        if self._player is None or not self._player.is_alive():
-            self._player = threading.Thread(target=self._run_player, daemon=True, name="screwlab-play")
-            self._player.start()
+        self.start_clock(1 / 25, self.advance, on_idle=lambda: setattr(self.play, "label", "Play"))
 
-    def _run_player(self) -> None:
+    def advance(self) -> None:
         lo, hi = self.theta.min, self.theta.max
-        while not self._stop.is_set() and self._playing.is_set():
-            t = self.theta.value + 0.04
-            self.theta.value = lo if t > hi else t  # runs the θ callback (guarded, under the lock)
-            self._stop.wait(1 / 25)
-
-    def close(self) -> None:
-        self._stop.set()
-        self._playing.clear()
-        super().close()
+        t = self.theta.value + 0.04
+        self.theta.value = lo if t > hi else t  # runs the θ callback (in this thread: it is inside the page)

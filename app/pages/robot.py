@@ -23,6 +23,7 @@ from screwcore.robots.extent import bounds
 from screwcore.robots.singularity import singularity_report_from_jacobian
 
 from .. import viser_adapter
+from ..markup import plain
 from ..page import Page, register_page
 from ..panels.robot_debug import (
     ChainPart,
@@ -338,7 +339,7 @@ class RobotPage(Page):
         c = state.chain
         p = c.T[:3, 3]
         lines = [
-            f"**{self.robot.name}**: {self.robot.dof} joints ({', '.join(sorted(set(self.robot.joint_types)))})",
+            f"**{plain(self.robot.name)}**: {self.robot.dof} joints ({', '.join(sorted(set(self.robot.joint_types)))})",
             f"**tool position** = {formatting.vec(p)} m",
             f"**σ_min(J_s)** = {formatting.num(c.sigma_min)} · **condition** = {formatting.num(c.condition)}"
             + (" · **singular**: the joint screws are dependent" if c.singular else ""),
@@ -350,7 +351,7 @@ class RobotPage(Page):
             lines.append(f"**V_s = J_s θ̇** = {w} rad/s, {v} m/s")
             lines.append(f"its pitch h = {formatting.pitch_text(float(state.axis.pitch))}")
         for w in self.robot.warnings[:3]:
-            lines.append(f"⚠ {w}")
+            lines.append(f"⚠ {plain(w)}")
         self.put(self.readout, "content", "  \n".join(lines))
         for part in self.parts:
             part.readout(state)

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import contextlib
 import dataclasses
-import html
+import logging
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -21,11 +21,14 @@ from screwcore.robots import RobotFileError, example_robots, lint, pose_error
 from screwcore.robots.compare import compare_robots
 from screwcore.robots.configuration import axis_points, configuration
 
+from ..markup import plain
 from ..primitives import FrameView, ScrewAxesView, palette
 from ..primitives.reference_frame import ReferenceFrameView
 from ..primitives.robot_meshes import RobotMeshesView
-from ..robot_upload import load_upload
+from ..robot_upload import UPLOADS, upload_name
 from . import robot_readouts as text
+
+log = logging.getLogger("screwlab")
 
 MAX_SCREW = 1e6  # largest |entry| of an edited screw
 
@@ -115,6 +118,8 @@ class RobotMenuPart(Part):
         key = self.menu.value
         if key == self.menu_key() or self.page.app is None:
             return
+        if key not in self.menu.options:  # (the server refuses such a value before it gets here)
+            raise ValueError("robot: not one of the menu's robots")
         try:
             with self.loading(key):
                 robot = sc.load_robot(key)
@@ -136,16 +141,48 @@ class RobotMenuPart(Part):
                 note.remove()
 
     def load_uploaded(self) -> None:
-        f = self.upload.value
-        if not f.name:
-            return
+        load_in_background(self.page, self.upload, lambda robot, name: self.page.reopen(robot, upload=name))
+
+
+def load_in_background(page, upload, loaded) -> None:
+    """Start loading the file just sent to the upload button `upload` and return at once: robot_upload.UPLOADS
+    loads it in a child process, on threads of its own (never viser's pool); loaded(robot, name) then runs
+    inside the page. One upload per tab at a time; a refusal or a load error is a notification."""
+    f = upload.value
+    if not f.name:
+        return
+    name = upload_name(f.name)
+    if getattr(page, "_upload", None) is not None and not page._upload.done():
+        page.notify(f"Could not load {name}", "this tab is still loading the previous file")
+        return
+    try:
+        future = UPLOADS.submit(f.name, f.content)
+    except RobotFileError as exc:
+        page.notify(f"Could not load {name}", str(exc))
+        return
+    note = page.client.add_notification(
+        title=f"Loading {name}…", body="reading the file", loading=True, with_close_button=False
+    )
+    page._upload = future
+
+    def done(fut) -> None:
         try:
-            with self.loading(Path(f.name).name):
-                robot = load_upload(f.name, f.content)
+            robot = fut.result()
         except RobotFileError as exc:
-            self.page.notify(f"Could not load {Path(f.name).name}", str(exc))
+            page.notify(f"Could not load {name}", str(exc))
             return
-        self.page.reopen(robot, upload=Path(f.name).name)
+        loaded(robot, name)
+
+    inside = page.guard(done, title=f"Could not load {name}")
+
+    def finished(fut) -> None:
+        try:
+            note.remove()
+        except Exception:  # the tab has gone
+            log.debug("could not remove the loading note", exc_info=True)
+        inside(fut)
+
+    future.add_done_callback(finished)
 
 
 @dataclass
@@ -195,12 +232,12 @@ class ReferencePart(Part):
         d: ReferenceState = state.parts[self]
         if self.robot.reference_fk is None:
             note = (
-                f"**{self.robot.name}** is a screw list: it has no forward kinematics of its own to compare "
+                f"**{plain(self.robot.name)}** is a screw list: it has no forward kinematics of its own to compare "
                 "the POE end-effector with (its screws are its definition). Edit a joint screw below to "
                 "compare the edited robot with the file."
             )
         else:
-            note = d.problem
+            note = plain(d.problem)
         self.page.put(self.text, "content", text.reference_text(self.robot.reference, d.dp, d.dr, note))
 
 
@@ -439,8 +476,7 @@ class ComparePart(Part):
     def table(self) -> str:
         if self.result is None:
             return "Load a second model of this robot (e.g. its DH table against the vendor's URDF) to compare them."
-        esc = html.escape
-        return text.comparison_markdown(self.result, esc(self.robot.name), esc(self.other.name))
+        return text.comparison_markdown(self.result, self.robot.name, self.other.name)
 
     def build_scene(self) -> None:
         self.view = self.ee = None
@@ -473,15 +509,7 @@ class ComparePart(Part):
         self.open(sc.load_robot(self.menu.value))
 
     def load_uploaded(self) -> None:
-        f = self.upload.value
-        if not f.name:
-            return
-        try:
-            other = load_upload(f.name, f.content)
-        except RobotFileError as exc:
-            self.page.notify(f"Could not load {Path(f.name).name}", str(exc))
-            return
-        self.open(other)
+        load_in_background(self.page, self.upload, lambda other, _: self.open(other))
 
     def open(self, other) -> None:
         page = self.page

@@ -1,4 +1,5 @@
-"""Markdown text of the robot debug view's panels (numbers in, text out; no screw math here)."""
+"""Markdown text of the robot debug view's panels (numbers in, text out; no screw math here). Every name and
+message that can quote a robot file goes through markup.plain."""
 
 from __future__ import annotations
 
@@ -6,6 +7,7 @@ import math
 
 import numpy as np
 
+from ..markup import code, plain
 from ..primitives import formatting
 
 REFERENCE_TOL = 1e-6  # a position error (m) or orientation error (rad) above this is a mismatch
@@ -20,7 +22,7 @@ def jacobian_table(names, J, dependent=(), body: bool = False) -> str:
     )
     rows = []
     for i, name in enumerate(names):
-        label = f"{i + 1} {name}"
+        label = f"{i + 1} {plain(name)}"
         if i in dependent:
             label = f"**{label} ⚠**"
         rows.append("| " + " | ".join([label, *(formatting.num(float(x)) for x in J[:, i])]) + " |")
@@ -31,7 +33,7 @@ def singularity_text(report, sigma_min: float, condition: float) -> str:
     lines = [f"**σ_min(J)** = {formatting.num(sigma_min)} · **condition number** = {formatting.num(condition)}"]
     if report.singular:
         lines.append(
-            f"**singular**: rank {report.rank} of {report.full_rank}. {_sentence(report.message)} "
+            f"**singular**: rank {report.rank} of {report.full_rank}. {plain(_sentence(report.message))} "
             "The dependent joint screws are drawn in yellow."
         )
     else:
@@ -52,7 +54,7 @@ def reference_text(reference: str, dp: float | None, dr: float | None, note: str
     ok = dp <= REFERENCE_TOL and dr <= REFERENCE_TOL
     verdict = "**match**" if ok else "**MISMATCH**: the POE end-effector frame is off the reference frame"
     return (
-        f"**POE vs {reference}** (thin axes: the reference end-effector)  \n"
+        f"**POE vs {plain(reference)}** (thin axes: the reference end-effector)  \n"
         f"position error |Δp| = {dp:.2g} m · orientation error |log(Rᵀ R_ref)| = {dr:.2g} rad "
         f"({math.degrees(dr):.2g}°)  \n{verdict}"
     )
@@ -65,10 +67,10 @@ def lint_text(findings, warnings=()) -> str:
     errors = sum(f.severity == "error" for f in findings)
     lines = [f"**{errors} error{'s' * (errors != 1)}, {len(findings) - errors + len(warnings)} warnings**"]
     for f in findings:
-        where = f"joint `{f.joint}`" if f.joint is not None else "robot"
-        lines.append(f"- **{f.severity}** · {where} · {f.message} [{f.rule}]")
+        where = f"joint {code(f.joint)}" if f.joint is not None else "robot"
+        lines.append(f"- **{f.severity}** · {where} · {plain(f.message)} [{f.rule}]")
     for w in warnings:
-        lines.append(f"- **warning** · file · {w} [load]")
+        lines.append(f"- **warning** · file · {plain(w)} [load]")
     if errors:
         lines.append("\nJoints with errors are drawn in red.")
     return "\n".join(lines)
@@ -79,7 +81,7 @@ def chain_text(robot, state) -> str:
     condition number."""
     kinds = ", ".join(sorted(set(robot.joint_types)))
     lines = [
-        f"**{robot.name}**: {robot.dof} joints ({kinds})",
+        f"**{plain(robot.name)}**: {robot.dof} joints ({kinds})",
         f"**θ** = {formatting.vec(state.theta)}",
         f"**tool position** = {formatting.vec(state.T[:3, 3])} m",
         f"**σ_min(J_s)** = {formatting.num(state.sigma_min)} · **condition** = {formatting.num(state.condition)}"
@@ -102,7 +104,7 @@ def joint_detail(robot, i: int, name: str, theta: float, S, q, pitch: float, bod
     col = "J_b" if body else "J_s"
     S = np.asarray(S, dtype=float)
     return (
-        f"**joint {i + 1}: {name}** ({kind}) · θ = {formatting.num(theta)} {unit} · "
+        f"**joint {i + 1}: {plain(name)}** ({kind}) · θ = {formatting.num(theta)} {unit} · "
         f"limits [{lo}, {hi}]  \n"
         f"column {i + 1} of {col}: ω = {formatting.vec(S[:3])}, v = {formatting.vec(S[3:])}  \n"
         f"axis point q = {formatting.vec(q)} · pitch h = {formatting.pitch_text(pitch)}"
@@ -149,14 +151,17 @@ def comparison_summary(cmp) -> list[str]:
 
 
 def comparison_markdown(cmp, name_a: str, name_b: str) -> str:
-    """The comparison as a Markdown table (names escaped by the caller)."""
-    head = f"**A** = {name_a} ({cmp.dof_a} joints) · **B** = {name_b} ({cmp.dof_b} joints), tolerance {cmp.tol:g}"
+    """The comparison as a Markdown table (the robots' and joints' names escaped here)."""
+    head = (
+        f"**A** = {plain(name_a)} ({cmp.dof_a} joints) · **B** = {plain(name_b)} ({cmp.dof_b} joints), "
+        f"tolerance {cmp.tol:g}"
+    )
     table = ["| " + " | ".join(COMPARE_HEAD) + " |", "|" + "---|" * len(COMPARE_HEAD)]
     for row in comparison_rows(cmp):
-        cells = list(row)
-        if not cells[-1].startswith("agree"):
+        cells = [plain(c) for c in row]
+        if not row[-1].startswith("agree"):
             cells[-1] = f"**{cells[-1]}**"
-        table.append("| " + " | ".join(c.replace("|", "\\|") for c in cells) + " |")
+        table.append("| " + " | ".join(cells) + " |")
     summary = "  \n".join(comparison_summary(cmp))
     return f"{head}\n\n" + "\n".join(table) + f"\n\n{summary}"
 

@@ -5,7 +5,6 @@ button, a screenshot of the 3-D view as PNG). See robot_debug.Part for the hooks
 
 from __future__ import annotations
 
-import html
 import logging
 import math
 import struct
@@ -105,7 +104,7 @@ class JointTablePart(Part):
             content = "No joint selected."
         else:
             body = self.page.chain.mode == "body"
-            name = html.escape(self.robot.joint_names[i])
+            name = self.robot.joint_names[i]  # (joint_detail escapes it)
             theta = float(state.chain.theta[i])
             content = text.joint_detail(self.robot, i, name, theta, d.S[:, i], d.q[i], d.pitch[i], body)
         self.page.put(self.detail, "content", content)

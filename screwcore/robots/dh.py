@@ -19,14 +19,16 @@ Angles in radians, lengths in metres; missing a, alpha, d, theta_offset are 0.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import partial
 from pathlib import Path
 
 import numpy as np
 
 from .._checks import as_array
+from . import file_limits
 from .lint import se3_problem
 from .model import Robot, RobotFileError, joint_screw
-from .parsing import joint_type, limits_entry, numbers
+from .parsing import _got, joint_type, limits_entry, numbers, robot_from_fields
 
 CONVENTIONS = ("standard", "modified")
 JOINT_KEYS = {"name", "type", "a", "alpha", "d", "theta_offset", "theta", "offset", "limits"}
@@ -124,29 +126,32 @@ def robot_from_dh(data: dict, path: Path) -> Robot:
     dh = data["dh"]
     if not isinstance(dh, dict):
         raise RobotFileError(f"{path}: dh: must be a mapping with 'convention' and 'joints'")
-    unknown = set(dh) - {"convention", "joints", "base", "tool"}
+    unknown = set(map(str, dh)) - {"convention", "joints", "base", "tool"}
     if unknown:
-        raise RobotFileError(f"{path}: dh: unknown key {sorted(unknown)[0]!r} (use convention, joints, base, tool)")
+        raise RobotFileError(f"{path}: dh: unknown key {_got(sorted(unknown)[0])} (use convention, joints, base, tool)")
     convention = dh.get("convention")
-    if convention not in CONVENTIONS:
-        raise RobotFileError(f"{path}: dh.convention: must be 'standard' or 'modified', got {convention!r}")
+    if not isinstance(convention, str) or convention not in CONVENTIONS:
+        raise RobotFileError(f"{path}: dh.convention: must be 'standard' or 'modified', got {_got(convention)}")
     joints = dh.get("joints")
     if not isinstance(joints, list) or not joints:
         raise RobotFileError(f"{path}: dh.joints: must be a non-empty list of rows")
+    file_limits.check_count(len(joints), file_limits.MAX_JOINTS, path, "joints in dh.joints")
     names, types, continuous, limits, rows = [], [], [], [], []
     for i, j in enumerate(joints):
         loc = f"dh.joints[{i}]"
         if not isinstance(j, dict):
             raise RobotFileError(f"{path}: {loc}: must be a mapping with a, alpha, d, theta_offset, type")
-        bad = set(j) - JOINT_KEYS
+        bad = set(map(str, j)) - JOINT_KEYS
         if bad:
-            raise RobotFileError(f"{path}: {loc}: unknown key {sorted(bad)[0]!r} (use a, alpha, d, theta_offset, ...)")
+            raise RobotFileError(
+                f"{path}: {loc}: unknown key {_got(sorted(bad)[0])} (use a, alpha, d, theta_offset, ...)"
+            )
         offsets = [k for k in ("theta_offset", "theta", "offset") if k in j]
         if len(offsets) > 1:
             raise RobotFileError(f"{path}: {loc}: give only one of {', '.join(offsets)}")
         off_key = offsets[0] if offsets else "theta_offset"
         rows.append([float(numbers(j.get(k, 0.0), path, f"{loc}.{k}", ())) for k in ("a", "alpha", "d", off_key)])
-        names.append(str(j.get("name", f"joint{i + 1}")))
+        names.append(file_limits.check_name(j.get("name", f"joint{i + 1}"), path, f"{loc}.name"))
         jt, cont = joint_type(j.get("type", "revolute"), path, f"{loc}.type")
         types.append(jt)
         continuous.append(cont)
@@ -156,19 +161,25 @@ def robot_from_dh(data: dict, path: Path) -> Robot:
     tool = dh_tool(dh.get("tool"), convention, path)
     warnings = [f"{path}: dh.{k}: {p}" for k, M in (("base", base), ("tool", tool)) if (p := se3_problem(M))]
     table = DHTable(convention, rows[:, 0], rows[:, 1], rows[:, 2], rows[:, 3], types, base, tool)
-    S, M, frames = dh_to_poe(table)
-    return Robot(
-        name=str(data.get("name", path.stem)),
+    with np.errstate(over="ignore", invalid="ignore"):  # an overflow is refused just below, naming the file
+        S, M, frames = dh_to_poe(table)
+    if not (np.isfinite(S).all() and np.isfinite(frames).all()):
+        raise RobotFileError(
+            f"{path}: dh.joints: the table's frames overflow (not finite): a length in it is far too large"
+        )
+    return robot_from_fields(
+        path,
+        name=file_limits.check_name(data.get("name", path.stem), path, "name"),
         screws=S,
         home=M,
         joint_names=names,
         joint_types=types,
         limits=np.array(limits),
         joint_frames=frames,
-        source=str(data.get("source", "")),
+        source=file_limits.check_name(data.get("source", ""), path, "source", limit=file_limits.MAX_SOURCE),
         path=str(path),
         warnings=warnings,
-        reference_fk=lambda q: dh_fk(table, q),
+        reference_fk=partial(dh_fk, table),  # a partial, not a lambda: the Robot can be pickled
         reference=f"{convention} DH product",
         continuous=continuous,
         link_names=names + ["tool"],
@@ -179,9 +190,9 @@ def dh_tool(value, convention: str, path: Path) -> np.ndarray:
     if value is None:
         return np.eye(4)
     if isinstance(value, dict):
-        bad = set(value) - {"a", "alpha", "d", "theta"}
+        bad = set(map(str, value)) - {"a", "alpha", "d", "theta"}
         if bad:
-            raise RobotFileError(f"{path}: dh.tool: unknown key {sorted(bad)[0]!r} (use a, alpha, d, theta)")
+            raise RobotFileError(f"{path}: dh.tool: unknown key {_got(sorted(bad)[0])} (use a, alpha, d, theta)")
         a, alpha, d, theta = (
             float(numbers(value.get(k, 0.0), path, f"dh.tool.{k}", ())) for k in ("a", "alpha", "d", "theta")
         )

@@ -15,10 +15,11 @@ from pathlib import Path
 import numpy as np
 
 from .. import _core
+from . import file_limits as limits
 from .dh import robot_from_dh
 from .lint import se3_problem
 from .model import Robot, RobotFileError, robot_from_screws
-from .parsing import home_matrix, joint_type, limits_entry, numbers, read_mapping
+from .parsing import _got, file_robot, home_matrix, joint_type, limits_entry, numbers, read_mapping
 
 SUFFIXES = (".yaml", ".yml", ".json", ".urdf", ".xacro", ".xml")
 
@@ -56,22 +57,28 @@ def load_robot(
     tip_link: str | None = None,
     meshes: bool = True,
     xacro_args: dict | None = None,
+    mesh_files: bool = True,
 ) -> Robot:
     """Load a robot from a screw-list, DH (YAML/JSON), URDF, xacro or MJCF file, a shipped name such as "ur5",
     or "example:ur5" (example-robot-data). base_link / tip_link choose the chain of a URDF, xacro or MJCF
     (defaults: the root, and the arm's flange: chains.default_tip); meshes=False skips loading the meshes;
-    xacro_args are a xacro file's substitution arguments (name -> value).
-    Raises RobotFileError (a ValueError) whose one-line message names the file and the element."""
+    xacro_args are a xacro file's substitution arguments (name -> value). mesh_files=False, for a file from
+    elsewhere, opens no other file: a URDF's meshes are drawn as simple shapes, and xacro (which reads its
+    includes and evaluates expressions) and MJCF (whose compiler reads its assets) are refused.
+    The work is bounded (file_limits). Raises RobotFileError (a ValueError) whose one-line message names the
+    file and the element."""
     path = resolve_path(path_or_name)
     suffix = path.suffix.lower()
     from .xacro_files import is_xacro
 
     if xacro_args and not is_xacro(path):
         raise RobotFileError(f"{path}: xacro arguments apply to .xacro files only")
+    if not mesh_files and (is_xacro(path) or suffix == ".xml"):
+        raise RobotFileError(f"{path}: xacro and MJCF files read other files: open them only from a path you trust")
     if suffix == ".urdf":
         from .urdf import robot_from_urdf
 
-        return robot_from_urdf(path, base_link=base_link, tip_link=tip_link, meshes=meshes)
+        return robot_from_urdf(path, base_link=base_link, tip_link=tip_link, meshes=meshes, mesh_files=mesh_files)
     if is_xacro(path):
         from .xacro_files import robot_from_xacro
 
@@ -104,35 +111,40 @@ def screw_list(data: dict, path: Path) -> Robot:
     """A screw list: home (M, 4×4); either joints [{name, type, screw, limits}] with frame 'space' or 'body',
     or arrays S (space) / B (body) (n, 6) with optional joint_names, joint_types, limits."""
     home, home_key = home_matrix(data, path)
+    name = limits.check_name(data.get("name", path.stem), path, "name")
+    source = limits.check_name(data.get("source", ""), path, "source", limit=limits.MAX_SOURCE)
     if "joints" in data:
         if "S" in data or "B" in data:
             raise RobotFileError(f"{path}: give either 'joints' or an 'S'/'B' array, not both")
         frame = data.get("frame", "space")
-        names, types, continuous, screws, limits = joints_list(data["joints"], path)
+        names, types, continuous, screws, bounds = joints_list(data["joints"], path)
     else:
         if "S" in data and "B" in data:
             raise RobotFileError(f"{path}: give either 'S' (space screws) or 'B' (body screws), not both")
         key = "S" if "S" in data else "B"
         frame = "space" if key == "S" else "body"
         if data.get("frame", frame) != frame:
-            raise RobotFileError(f"{path}: frame: {data['frame']!r} contradicts '{key}' ({frame} screws)")
-        names, types, continuous, screws, limits = screw_arrays(data, key, path)
-    if frame not in ("space", "body"):
-        raise RobotFileError(f"{path}: frame: must be 'space' or 'body', got {frame!r}")
+            raise RobotFileError(f"{path}: frame: {_got(data['frame'])} contradicts '{key}' ({frame} screws)")
+        names, types, continuous, screws, bounds = screw_arrays(data, key, path)
+    if not isinstance(frame, str) or frame not in ("space", "body"):
+        raise RobotFileError(f"{path}: frame: must be 'space' or 'body', got {_got(frame)}")
     S = np.array(screws, dtype=np.float64).reshape(-1, 6)
     if frame == "body":
         S = S @ _core.adjoint_matrix(home[:3, :3], home[:3, 3]).T
     problem = se3_problem(home)
-    robot = robot_from_screws(
-        S,
-        home,
-        name=str(data.get("name", path.stem)),
-        joint_names=names,
-        joint_types=types,
-        limits=np.array(limits, dtype=np.float64).reshape(-1, 2),
-        continuous=continuous,
+    robot = file_robot(
+        path,
+        lambda: robot_from_screws(
+            S,
+            home,
+            name=name,
+            joint_names=names,
+            joint_types=types,
+            limits=np.array(bounds, dtype=np.float64).reshape(-1, 2),
+            continuous=continuous,
+        ),
     )
-    robot.source, robot.path = str(data.get("source", "")), str(path)
+    robot.source, robot.path = source, str(path)
     robot.warnings = [f"{path}: {home_key}: {problem}"] if problem else []
     return robot
 
@@ -140,20 +152,21 @@ def screw_list(data: dict, path: Path) -> Robot:
 def joints_list(joints, path: Path):
     if not isinstance(joints, list) or not joints:
         raise RobotFileError(f"{path}: joints: must be a non-empty list")
-    names, types, continuous, screws, limits = [], [], [], [], []
+    limits.check_count(len(joints), limits.MAX_JOINTS, path, "joints")
+    names, types, continuous, screws, bounds = [], [], [], [], []
     for i, j in enumerate(joints):
         loc = f"joints[{i}]"
         if not isinstance(j, dict):
             raise RobotFileError(f"{path}: {loc}: must be a mapping with name, type, screw")
-        names.append(str(j.get("name", f"joint{i + 1}")))
+        names.append(limits.check_name(j.get("name", f"joint{i + 1}"), path, f"{loc}.name"))
         jt, cont = joint_type(j.get("type", "revolute"), path, f"{loc}.type")
         types.append(jt)
         continuous.append(cont)
         if "screw" not in j:
             raise RobotFileError(f"{path}: {loc}: missing 'screw' (ω, v)")
         screws.append(numbers(j["screw"], path, f"{loc}.screw", (6,)))
-        limits.append(limits_entry(j.get("limits"), path, f"{loc}.limits"))
-    return names, types, continuous, screws, limits
+        bounds.append(limits_entry(j.get("limits"), path, f"{loc}.limits"))
+    return names, types, continuous, screws, bounds
 
 
 def screw_arrays(data: dict, key: str, path: Path):
@@ -161,6 +174,7 @@ def screw_arrays(data: dict, key: str, path: Path):
     if not isinstance(raw, list) or not raw:
         raise RobotFileError(f"{path}: {key}: must be a non-empty list of 6-vectors")
     n = len(raw)
+    limits.check_count(n, limits.MAX_JOINTS, path, f"screws in {key}")
     screws = list(numbers(raw, path, key, (n, 6)))
 
     def per_joint(name, default):
@@ -169,8 +183,11 @@ def screw_arrays(data: dict, key: str, path: Path):
             raise RobotFileError(f"{path}: {name}: must be a list of {n} entries (one per screw in {key})")
         return value
 
-    names = [str(x) for x in per_joint("joint_names", [f"joint{i + 1}" for i in range(n)])]
+    names = [
+        limits.check_name(x, path, f"joint_names[{i}]")
+        for i, x in enumerate(per_joint("joint_names", [f"joint{i + 1}" for i in range(n)]))
+    ]
     raw_types = per_joint("joint_types", ["revolute"] * n)
     parsed = [joint_type(t, path, f"joint_types[{i}]") for i, t in enumerate(raw_types)]
-    limits = [limits_entry(v, path, f"limits[{i}]") for i, v in enumerate(per_joint("limits", [None] * n))]
-    return names, [t for t, _ in parsed], [c for _, c in parsed], screws, limits
+    bounds = [limits_entry(v, path, f"limits[{i}]") for i, v in enumerate(per_joint("limits", [None] * n))]
+    return names, [t for t, _ in parsed], [c for _, c in parsed], screws, bounds

@@ -5,7 +5,9 @@ pose; links with no chain joint above them go on the base, key -1). A visual mes
 is T_frame_mesh = joint_frames[i]⁻¹ · P_link · origin_visual, with P_link the link's home pose.
 `package://NAME/rest` is found by searching upward from the URDF for a directory NAME (or one whose
 package.xml names NAME); a mesh that cannot be found or read is drawn as the link's collision shape,
-or else a 5 cm box, with a warning.
+or else a 5 cm box, with a warning. With files=False no mesh file is opened at all (an uploaded URDF comes
+without its meshes, and its mesh paths point wherever its author chose): every mesh geometry, visual or
+collision, is drawn that way, from the parsed tree alone.
 """
 
 from __future__ import annotations
@@ -82,9 +84,15 @@ def load_mesh(file: Path, cache: dict):
     return cache[key].copy()
 
 
-def geometry_mesh(geom, urdf: Path, cache: dict):
+class MeshFilesNotRead(Exception):
+    """A mesh geometry of a URDF read with files=False."""
+
+
+def geometry_mesh(geom, urdf: Path, cache: dict, files: bool = True):
     if geom.kind != "mesh":
         return primitive(geom)
+    if not files:
+        raise MeshFilesNotRead(geom.filename)
     mesh = load_mesh(resolve_mesh(geom.filename, urdf), cache)
     s = geom.scale
     if not np.allclose(s, 1):
@@ -101,23 +109,27 @@ def colored(mesh, rgba):
     return mesh
 
 
-def fallback(link, urdf: Path, cache: dict):
+def fallback(link, urdf: Path, cache: dict, files: bool = True):
     """(mesh, origin): the link's first usable collision geometry, else a small box."""
     import trimesh
 
     for g in sorted(link.collisions, key=lambda g: g.kind == "mesh"):
         try:
-            return geometry_mesh(g, urdf, cache), g.origin, f"its collision {g.kind}"
+            return geometry_mesh(g, urdf, cache, files), g.origin, f"its collision {g.kind}"
         except Exception:
             continue
     return trimesh.creation.box(extents=[FALLBACK_BOX] * 3), None, f"a {FALLBACK_BOX * 100:g} cm box"
 
 
-def attach_meshes(robot, urdf: Path, links: dict, parent_joint: dict, poses: dict, to_base, chain_children, cache=None):
-    """Fill robot.meshes {frame index: [(Trimesh, T_frame_mesh)]} and add a warning per mesh not found. cache:
-    the meshes already read from this file (kept by the caller, so another chain of it reads no file again)."""
+def attach_meshes(
+    robot, urdf: Path, links: dict, parent_joint: dict, poses: dict, to_base, chain_children, cache=None, files=True
+):
+    """Fill robot.meshes {frame index: [(Trimesh, T_frame_mesh)]} and add a warning per mesh not found (with
+    files=False, one warning for all: none is read). cache: the meshes already read from this file (kept by
+    the caller, so another chain of it reads no file again)."""
     index = {c: i for i, c in enumerate(chain_children)}
     cache = {} if cache is None else cache
+    skipped = 0
     inv_frames = np.linalg.inv(robot.joint_frames)
     for name, link in links.items():
         n, key = name, -1
@@ -133,15 +145,23 @@ def attach_meshes(robot, urdf: Path, links: dict, parent_joint: dict, poses: dic
         F_inv = np.eye(4) if key < 0 else inv_frames[key]
         for geom in link.visuals:
             try:
-                mesh, origin = geometry_mesh(geom, urdf, cache), geom.origin
+                mesh, origin = geometry_mesh(geom, urdf, cache, files), geom.origin
             except Exception as exc:
-                mesh, origin, what = fallback(link, urdf, cache)
-                reason = " ".join(str(exc).split()) or type(exc).__name__
-                msg = f"link {name!r}: mesh {geom.filename!r} not loaded ({reason}); drawn as {what}"
-                robot.warnings.append(f"{urdf}: {msg}")
+                mesh, origin, what = fallback(link, urdf, cache, files)
                 origin = geom.origin if origin is None else origin
+                if isinstance(exc, MeshFilesNotRead):
+                    skipped += 1
+                else:
+                    reason = " ".join(str(exc).split()) or type(exc).__name__
+                    msg = f"link {name!r}: mesh {geom.filename!r} not loaded ({reason}); drawn as {what}"
+                    robot.warnings.append(f"{urdf}: {msg}")
             if mesh is None:
                 continue
             mesh = colored(mesh, geom.rgba)
             mesh.metadata["link"] = name
             robot.meshes.setdefault(key, []).append((mesh, F_inv @ P @ origin))
+    if skipped:
+        robot.warnings.append(
+            f"{urdf}: read without its {skipped} mesh file{'s' * (skipped != 1)}: each mesh is drawn as its "
+            "link's collision shape or a small box"
+        )

@@ -1,14 +1,19 @@
 """URDF → POE: a serial chain of a URDF tree as space-frame screws.
 
-The file is parsed here (lxml, so errors name the line); yourdfpy parses it again independently to
-give reference_fk. Along the chain base → tip, with P_j the home pose (base frame) of joint j's child
-link, P_j = P_parent · origin_j (origin = Trans(xyz) Rot_z(yaw) Rot_y(pitch) Rot_x(roll)), and the joint
-axis a_j (unit, in the child frame): ω = R_j a_j, S = (ω, -ω × p_j) for revolute/continuous joints,
+The file is parsed here (lxml, so errors name the line); yourdfpy parses the chain's part of it again
+independently to give reference_fk. Along the chain base → tip, with P_j the home pose (base frame) of joint
+j's child link, P_j = P_parent · origin_j (origin = Trans(xyz) Rot_z(yaw) Rot_y(pitch) Rot_x(roll)), and the
+joint axis a_j (unit, in the child frame): ω = R_j a_j, S = (ω, -ω × p_j) for revolute/continuous joints,
 S = (0, R_j a_j) for prismatic ones; fixed joints only carry P along. M = P_tip.
+
+The file is read with bounded work (see file_limits): its size and its counts of links, joints and
+geometries are checked before the tree is built, a <!DOCTYPE> is refused (no entity, external reference or
+DTD default attribute is ever expanded), and numbers follow one ASCII grammar.
 """
 
 from __future__ import annotations
 
+import copy
 import io
 import logging
 import threading
@@ -18,7 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from .. import tolerances
-from . import chains
+from . import chains, file_limits
 from .model import Robot, RobotFileError, joint_screw
 
 MOVABLE = ("revolute", "continuous", "prismatic")
@@ -82,13 +87,20 @@ class Parser:
 
     def floats(self, el, attr: str, count: int, default: str, owner: str) -> np.ndarray:
         text = el.get(attr, default) if el is not None else default
+        shown = text if len(text) <= 80 else f"{text[:40]}…"
         try:
-            vals = [float(x) for x in text.split()]
+            vals = [file_limits.parse_float(x) for x in text.split()]
         except ValueError:
-            self.fail(el, f'{owner} <{el.tag} {attr}="{text}">: expected {count} numbers')
+            self.fail(el, f'{owner} <{el.tag} {attr}="{shown}">: expected {count} numbers')
         if len(vals) != count or not np.isfinite(vals).all():
-            self.fail(el, f'{owner} <{el.tag} {attr}="{text}">: expected {count} finite numbers')
+            self.fail(el, f'{owner} <{el.tag} {attr}="{shown}">: expected {count} finite numbers')
         return np.array(vals)
+
+    def name(self, el, what: str) -> str | None:
+        value = el.get("name")
+        if value:
+            file_limits.check_name(value, self.path, f"line {el.sourceline}: <{what} name>")
+        return value
 
     def origin(self, parent, owner: str) -> np.ndarray:
         el = parent.find("origin")
@@ -101,26 +113,49 @@ class Parser:
     def parse(self):
         from lxml import etree
 
+        if self.text is None:
+            self.text = file_limits.read_bytes(self.path, file_limits.MAX_FILE_BYTES)
+        elif len(self.text) > file_limits.MAX_FILE_BYTES:
+            raise RobotFileError(
+                f"{self.path}: the URDF has {len(self.text)} bytes, more than the {file_limits.MAX_FILE_BYTES} allowed"
+            )
+        data = self.text
+        parser = etree.XMLParser(
+            remove_comments=True, remove_pis=True, resolve_entities=False, load_dtd=False, no_network=True
+        )
+        refused = RobotFileError(
+            f"{self.path}: the file has a <!DOCTYPE>: a URDF needs none, and its entities and default "
+            "attributes are not read"
+        )
         try:
-            parser = etree.XMLParser(remove_comments=True)
-            if self.text is None:
-                root = etree.parse(str(self.path), parser).getroot()
-            else:
-                root = etree.fromstring(self.text, parser)
+            root = etree.fromstring(data, parser)
         except etree.XMLSyntaxError as exc:
-            raise RobotFileError(f"{self.path}: malformed XML: {' '.join(str(exc).split())}") from None
-        except OSError as exc:
-            raise RobotFileError(f"{self.path}: cannot read: {exc}") from None
+            try:  # an entity the parser would not expand: say that the DTD is the problem
+                lenient = etree.XMLParser(recover=True, resolve_entities=False, load_dtd=False, no_network=True)
+                recovered = etree.fromstring(data, lenient)
+            except etree.XMLSyntaxError:
+                recovered = None
+            if recovered is not None and recovered.getroottree().docinfo.doctype:
+                raise refused from None
+            raise RobotFileError(f"{self.path}: malformed XML: {' '.join(str(exc).split())[:200]}") from None
+        docinfo = root.getroottree().docinfo
+        if docinfo.doctype or docinfo.internalDTD is not None or next(root.iter(etree.Entity), None) is not None:
+            raise refused
         if root.tag != "robot":
-            self.fail(root, f"root element is <{root.tag}>, expected <robot>")
+            self.fail(root, f"root element is <{str(root.tag)[:40]}>, expected <robot>")
+        for tag, limit in (("link", file_limits.MAX_URDF_LINKS), ("joint", file_limits.MAX_URDF_JOINTS)):
+            file_limits.check_count(len(root.findall(tag)), limit, self.path, f"<{tag}> elements")
+        geometries = sum(1 for _ in root.iter("visual", "collision"))
+        limit = file_limits.MAX_URDF_GEOMETRIES
+        file_limits.check_count(geometries, limit, self.path, "<visual> and <collision> elements")
         materials = {}
         for m in root.findall("material"):
             color = m.find("color")
-            if m.get("name") and color is not None:
+            if self.name(m, "material") and color is not None:
                 materials[m.get("name")] = self.floats(color, "rgba", 4, "0.7 0.7 0.7 1", f"material {m.get('name')!r}")
         links, joints = {}, []
         for el in root.findall("link"):
-            name = el.get("name")
+            name = self.name(el, "link")
             if not name:
                 self.fail(el, "<link> without a name")
             if name in links:
@@ -137,10 +172,10 @@ class Parser:
             joints.append(self.joint(el, links, names))
         if not links:
             self.fail(root, "no <link> elements")
-        return root.get("name", self.path.stem), links, joints
+        return (self.name(root, "robot") or self.path.stem), links, joints
 
     def joint(self, el, links, names) -> Joint:
-        name = el.get("name")
+        name = self.name(el, "joint")
         if not name:
             self.fail(el, "<joint> without a name")
         if name in names:
@@ -149,7 +184,8 @@ class Parser:
         owner = f"joint {name!r}"
         jt = el.get("type")
         if jt not in KNOWN:
-            self.fail(el, f"{owner}: unknown joint type {jt!r} (URDF types: {', '.join(KNOWN)})")
+            shown = jt if jt is None or len(jt) <= 40 else jt[:40] + "…"
+            self.fail(el, f"{owner}: unknown joint type {shown!r} (URDF types: {', '.join(KNOWN)})")
         ends = []
         for tag in ("parent", "child"):
             e = el.find(tag)
@@ -157,7 +193,8 @@ class Parser:
             if not link:
                 self.fail(el, f"{owner}: missing <{tag} link=...>")
             if link not in links:
-                self.fail(e, f"{owner}: <{tag} link={link!r}> names no link in the file")
+                shown = link if len(link) <= 80 else link[:40] + "…"
+                self.fail(e, f"{owner}: <{tag} link={shown!r}> names no link in the file")
             ends.append(link)
         axis_el = el.find("axis")
         axis = self.floats(axis_el, "xyz", 3, "1 0 0", owner) if axis_el is not None else np.array([1.0, 0, 0])
@@ -169,16 +206,23 @@ class Parser:
             for attr in ("lower", "upper"):
                 text = lim.get(attr, "0")  # the URDF spec's default; lint then reports a joint that cannot move
                 try:
-                    value = float(text)
+                    value = file_limits.parse_float(text.strip())
                 except ValueError:
                     value = np.nan
-                if np.isnan(value):
-                    self.fail(lim, f'{owner} <limit {attr}="{text}">: expected a number')
+                if not np.isfinite(value):
+                    shown = text if len(text) <= 40 else text[:40] + "…"
+                    self.fail(
+                        lim,
+                        f'{owner} <limit {attr}="{shown}">: expected a finite number (an unlimited revolute joint '
+                        'is type="continuous")',
+                    )
                 if attr == "lower":
                     lo = value
                 else:
                     hi = value
         mimic = el.find("mimic")
+        if mimic is not None and mimic.get("joint"):
+            file_limits.check_name(mimic.get("joint"), self.path, f"line {mimic.sourceline}: <mimic joint>")
         return Joint(
             name,
             jt,
@@ -280,10 +324,17 @@ def default_tip(base: str, links: dict, children: dict) -> str:
     return chains.default_tip(base, list(links), children, moving=lambda j: int(j.type in MOVABLE), refused=refused)
 
 
-def robot_from_urdf(path: Path, base_link=None, tip_link=None, meshes=True) -> Robot:
+def robot_from_urdf(path: Path, base_link=None, tip_link=None, meshes=True, mesh_files: bool = True) -> Robot:
     """Robot for the chain base_link → tip_link of a URDF (defaults: the root, and the arm's flange:
-    chains.default_tip)."""
-    return UrdfFile(path).robot(base_link, tip_link, meshes=meshes)
+    chains.default_tip). mesh_files=False reads no mesh file (an upload's URDF comes without them): every
+    mesh is drawn as the link's collision primitive or a small box, for this chain and any other taken later."""
+    return UrdfFile(path, mesh_files=mesh_files).robot(base_link, tip_link, meshes=meshes)
+
+
+def unit_axis(axis: np.ndarray) -> np.ndarray:
+    """axis / |axis|, computed after scaling by the largest entry so that huge or tiny axes do not overflow."""
+    scaled = axis / np.abs(axis).max()
+    return scaled / np.linalg.norm(scaled)
 
 
 class UrdfFile:
@@ -291,14 +342,31 @@ class UrdfFile:
     its links in file order, its tree and home poses. robot(base, tip) takes any chain of it; the meshes are
     read once per file and kept, so taking another chain reads no file again."""
 
-    def __init__(self, path: Path, text: bytes | None = None, shown: str | None = None, source: str = "URDF"):
+    def __init__(
+        self,
+        path: Path,
+        text: bytes | None = None,
+        shown: str | None = None,
+        source: str = "URDF",
+        mesh_files: bool = True,
+    ):
         self.path = Path(path)
         self.shown = Path(shown) if shown else self.path
-        self.text = text
         self.source = source
-        self.name, self.links, self.joints = Parser(self.shown, text).parse()
+        self.mesh_files = mesh_files  # False: no mesh file is ever opened for this file (see robot_from_urdf)
+        parser = Parser(self.shown, text)
+        self.name, self.links, self.joints = parser.parse()
+        self.text = parser.text  # the file's bytes, read once (bounded): the chain documents come from them
         self.root, self.parent_joint, self.children = tree(self.shown, self.links, self.joints)
-        self.poses = zero_poses(self.root, self.children)
+        with np.errstate(over="ignore", invalid="ignore"):  # an overflow is refused just below, naming the link
+            self.poses = zero_poses(self.root, self.children)
+        far = next((n for n, P in self.poses.items() if not np.isfinite(P).all()), None)
+        if far is not None:
+            j = self.parent_joint.get(far)
+            where = f"line {j.line}: joint {j.name!r}: " if j is not None else ""
+            raise RobotFileError(
+                f"{self.shown}: {where}the home pose of link {far!r} overflows: an <origin> is far too large"
+            )
         self.mesh_cache: dict = {}
 
     @property
@@ -335,6 +403,8 @@ class UrdfFile:
                 f"{path}: the chain {base} → {tip} has no revolute, continuous or prismatic joint; "
                 "choose another tip_link"
             )
+        movable = sum(j.type in MOVABLE for j in chain)
+        file_limits.check_count(movable, file_limits.MAX_JOINTS, path, f"movable joints on the chain {base} → {tip}")
         poses = self.poses
         to_base = np.linalg.inv(poses[base])
         screws, frames, jnames, jtypes, cont, limits, lnames, warnings = [], [], [], [], [], [], [], []
@@ -342,10 +412,11 @@ class UrdfFile:
             if j.type not in MOVABLE:
                 continue
             P = to_base @ poses[j.child]
-            norm = np.linalg.norm(j.axis)
-            if abs(norm - 1) > tolerances.LINT:
+            with np.errstate(over="ignore"):
+                norm = np.linalg.norm(j.axis)
+            if not abs(norm - 1) <= tolerances.LINT:
                 warnings.append(f"{path}: line {j.line}: joint {j.name!r}: axis {j.axis} is not unit; normalized")
-            w = P[:3, :3] @ (j.axis / norm)
+            w = P[:3, :3] @ unit_axis(j.axis)
             p = P[:3, 3]
             prismatic = j.type == "prismatic"
             screws.append(joint_screw(w, p, prismatic))
@@ -358,7 +429,10 @@ class UrdfFile:
         M = to_base @ poses[tip]
         frames.append(M)
         lnames.append(tip)
-        robot = Robot(
+        from .parsing import robot_from_fields
+
+        robot = robot_from_fields(
+            path,
             name=f"{self.name} ({base} → {tip})",
             screws=np.array(screws).reshape(-1, 6),
             home=M,
@@ -374,14 +448,45 @@ class UrdfFile:
             tree=self,
             base_link=base,
         )
-        document = self.path if self.text is None else self.text
+        document = chain_document(self.text, base, chain)
         robot.reference_fk, robot.reference = yourdfpy_reference(path, document, base, tip, jnames, warnings)
         if meshes:
             from .meshes import attach_meshes
 
             chain_children = [j.child for j in chain if j.type in MOVABLE]
-            attach_meshes(robot, self.path, links, parent_joint, poses, to_base, chain_children, self.mesh_cache)
+            attach_meshes(
+                robot,
+                self.path,
+                links,
+                parent_joint,
+                poses,
+                to_base,
+                chain_children,
+                self.mesh_cache,
+                files=self.mesh_files,
+            )
         return robot
+
+
+def chain_document(text: bytes, base: str, chain: list) -> bytes:
+    """The URDF reduced to the chain base → tip: its <link> and <joint> elements (copied as the file has them)
+    and the top-level <material>s. yourdfpy's forward kinematics costs about n³ in the joints of the whole
+    file (0.2 s a call for 128 joints); on the chain alone it stays small."""
+    from lxml import etree
+
+    parser = etree.XMLParser(remove_comments=True, resolve_entities=False, load_dtd=False, no_network=True)
+    root = etree.fromstring(text, parser)
+    keep_links = {base, *(j.child for j in chain)}
+    keep_joints = {j.name for j in chain}
+    out = etree.Element("robot", name=root.get("name", "robot"))
+    for el in root:
+        if (
+            el.tag == "material"
+            or (el.tag == "link" and el.get("name") in keep_links)
+            or (el.tag == "joint" and el.get("name") in keep_joints)
+        ):
+            out.append(copy.deepcopy(el))
+    return etree.tostring(out, xml_declaration=True, encoding="utf-8")
 
 
 def zero_poses(root: str, children: dict) -> dict:
@@ -395,38 +500,60 @@ def zero_poses(root: str, children: dict) -> dict:
     return poses
 
 
-def yourdfpy_reference(path: Path, document, base: str, tip: str, joint_names: list, warnings: list):
-    """(θ ↦ T_base_tip(θ) from yourdfpy's own forward kinematics of `document` (a path, or the URDF's bytes),
-    "yourdfpy"), or (None, "") with a warning naming `path`."""
-    try:
-        import yourdfpy
+class YourdfpyReference:
+    """θ ↦ T_base_tip(θ) from yourdfpy's own forward kinematics of a URDF document (see chain_document). The
+    model is built on first use; the reference pickles as its document (a Robot crosses a process boundary)."""
 
-        logging.getLogger("yourdfpy").setLevel(logging.ERROR)
-        source = io.BytesIO(document) if isinstance(document, bytes) else str(document)
-        model = yourdfpy.URDF.load(source, build_scene_graph=True, load_meshes=False)
-        model.get_transform(tip, base)
-    except Exception as exc:  # the reference is optional; say why it is missing
-        warnings.append(f"{path}: yourdfpy could not load the file for the reference FK: {exc}")
-        return None, ""
-    lock = threading.Lock()
-    quiet = logging.getLogger("yourdfpy")  # it logs every mimic joint whose master is not actuated
+    def __init__(self, document: bytes, base: str, tip: str, joint_names: list):
+        self.document, self.base, self.tip, self.joint_names = document, base, tip, list(joint_names)
+        self._model = None
+        self._lock = threading.Lock()
 
-    def reference_fk(theta) -> np.ndarray:
+    def __getstate__(self) -> dict:
+        return {"document": self.document, "base": self.base, "tip": self.tip, "joint_names": self.joint_names}
+
+    def __setstate__(self, state: dict) -> None:
+        self.__init__(**state)
+
+    def model(self):
+        with self._lock:
+            if self._model is None:
+                import yourdfpy
+
+                logging.getLogger("yourdfpy").setLevel(logging.ERROR)
+                model = yourdfpy.URDF.load(io.BytesIO(self.document), build_scene_graph=True, load_meshes=False)
+                model.get_transform(self.tip, self.base)
+                self._model = model
+            return self._model
+
+    def __call__(self, theta) -> np.ndarray:
         theta = np.asarray(theta, dtype=np.float64)
-        n = len(joint_names)
+        n = len(self.joint_names)
         if theta.shape[-1:] != (n,):
             raise ValueError(f"theta must have shape (..., {n}), got {theta.shape}")
+        model = self.model()
         flat = theta.reshape(int(np.prod(theta.shape[:-1])), n)
         out = np.empty((flat.shape[0], 4, 4))
-        with lock:
+        quiet = logging.getLogger("yourdfpy")  # it logs every mimic joint whose master is not actuated
+        with self._lock:
             level = quiet.level
             quiet.setLevel(logging.ERROR)
             try:
                 for k, row in enumerate(flat):
-                    model.update_cfg({j: float(t) for j, t in zip(joint_names, row)})
-                    out[k] = model.get_transform(tip, base)
+                    model.update_cfg({j: float(t) for j, t in zip(self.joint_names, row)})
+                    out[k] = model.get_transform(self.tip, self.base)
             finally:
                 quiet.setLevel(level)
         return out.reshape(theta.shape[:-1] + (4, 4))
 
-    return reference_fk, "yourdfpy"
+
+def yourdfpy_reference(path: Path, document: bytes, base: str, tip: str, joint_names: list, warnings: list):
+    """(YourdfpyReference of the chain's document, "yourdfpy"), or (None, "") with a warning naming `path`."""
+    reference = YourdfpyReference(document, base, tip, joint_names)
+    try:
+        reference.model()
+    except Exception as exc:  # the reference is optional; say why it is missing
+        why = " ".join(str(exc).split())[:200] or type(exc).__name__
+        warnings.append(f"{path}: yourdfpy could not load the file for the reference FK: {why}")
+        return None, ""
+    return reference, "yourdfpy"
