@@ -129,9 +129,13 @@ def test_every_control_of_every_page_refuses_hostile_values_while_another_tab_an
                 skipped.append(key)
                 continue
             page.stop_clock()  # an animation moves its time slider by itself: hold it still
-            time.sleep(0.2)  # the page's creation messages reach the stand-in browser
-            created = [m for m in attacker.messages[start:] if m.get("type") in CONTROLS]
-            assert created, f"no controls seen on page {key} {params}"
+
+            def seen(start=start):
+                return [m for m in attacker.messages[start:] if m.get("type") in CONTROLS]
+
+            wait_for(seen, timeout=30)  # the page's creation messages reach the stand-in browser
+            time.sleep(0.2)
+            created = seen()
             visited += 1
             for msg in created:
                 handle = handle_of(client, msg["uuid"])
