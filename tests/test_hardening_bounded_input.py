@@ -145,20 +145,20 @@ def test_names_longer_than_the_limit_are_refused(tmp_path):
         sc.load_robot(urdf)
 
 
-def test_a_dh_table_whose_frames_overflow_names_the_file(tmp_path):
-    path = tmp_path / "huge.yaml"
-    path.write_text("dh:\n  convention: standard\n  joints:\n    - {a: 1.0e+308}\n    - {a: 1.0e+308}\n")
-    with pytest.raises(RobotFileError) as e:
-        sc.load_robot(path)
-    assert str(e.value).startswith(f"{path}: dh.joints:") and "overflow" in str(e.value)
+OVERFLOWS = {  # a file whose numbers overflow once multiplied, and the start of its refusal after the path
+    "huge.yaml": ("dh:\n  convention: standard\n  joints:\n    - {a: 1.0e+308}\n    - {a: 1.0e+308}\n", "dh.joints:"),
+    "far.urdf": (chain_urdf(3).replace('xyz="0 0 0.1"', 'xyz="0 0 1e308"'), "line"),
+}
 
 
-def test_a_urdf_whose_poses_overflow_names_the_file(tmp_path):
-    path = tmp_path / "far.urdf"
-    path.write_text(chain_urdf(3).replace('xyz="0 0 0.1"', 'xyz="0 0 1e308"'))
+@pytest.mark.parametrize("name", sorted(OVERFLOWS))
+def test_a_file_whose_numbers_overflow_is_refused_naming_the_file_and_element(tmp_path, name):
+    text, where = OVERFLOWS[name]
+    path = tmp_path / name
+    path.write_text(text)
     with pytest.raises(RobotFileError) as e:
         sc.load_robot(path)
-    assert str(e.value).startswith(f"{path}: line") and "overflows" in str(e.value)
+    assert str(e.value).startswith(f"{path}: {where}") and "overflow" in str(e.value)
 
 
 def test_a_huge_urdf_axis_normalises_to_a_unit_screw(tmp_path):
