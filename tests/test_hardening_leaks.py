@@ -62,8 +62,8 @@ def test_a_tab_that_closes_while_its_page_opens_leaves_nothing(monkeypatch):
         time.sleep(1.0)  # every page has finished opening
         settle(app)
         assert app.pages == {} and app._nav == {} and app._opening == {}
-        gc.collect()
-        assert [r for r in CREATED if r() is not None] == [], "pages of closed tabs are still referenced"
+        freed = lambda: gc.collect() >= 0 and not [r for r in CREATED if r() is not None]  # noqa: E731
+        wait_for(freed, timeout=20, interval=0.2)  # (a page being closed is referenced until close returns)
     finally:
         app.stop()
 
@@ -95,8 +95,7 @@ def test_an_animated_lesson_stops_animating_when_its_tab_closes():
             b.close()
         settle(app)
         wait_for(lambda: not animation_threads(), timeout=10)
-        gc.collect()
-        assert all(r() is None for r in refs)
+        wait_for(lambda: gc.collect() >= 0 and all(r() is None for r in refs), timeout=20, interval=0.2)
     finally:
         app.stop()
 
