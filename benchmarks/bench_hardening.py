@@ -62,7 +62,7 @@ def hostile_files() -> dict[str, tuple[str, bytes]]:
 
 
 def refusals(browser) -> int:
-    return len(browser.notifications())
+    return len(browser.notes())
 
 
 def upload_rows() -> list:
