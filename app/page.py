@@ -116,7 +116,9 @@ def guarded(client: viser.ClientHandle, fn=None, *, title: str = "Something went
 
     Usable as guarded(client, fn) or as a decorator @guarded(client). With `lock` (a Serial), the call runs
     inside it, or is left to the thread inside (see Serial.run; it then returns None at once): callbacks
-    recompute from the current `.value`s, so a late thread cannot leave a stale picture. What the callback
+    recompute from the current `.value`s, so a late thread cannot leave a stale picture. A value assigned on
+    the server (an event without a client) runs at once instead, waiting for the page if another thread is
+    inside: server code may rely on the redraw being done when its assignment returns. What the callback
     changes is sent as one atomic batch.
     """
     if fn is None:
@@ -137,6 +139,9 @@ def guarded(client: viser.ClientHandle, fn=None, *, title: str = "Something went
     def wrapper(*args, **kwargs):
         if lock is None:
             return call(*args, **kwargs)
+        if args and getattr(args[0], "client", True) is None:  # a value assigned on the server, not a browser's:
+            with lock:  # it runs before the assignment returns (as viser runs it), waiting for a busy page
+                return call(*args, **kwargs)
         result = []
         lock.run(fn, lambda: result.append(call(*args, **kwargs)))
         return result[0] if result else None
