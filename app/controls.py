@@ -2,7 +2,7 @@
 
 `checked(handle, value)` is the value as the control stores it (float or int for a slider or number field,
 a tuple of floats for a vector, ...) or raises Refused, whose one-line reason names the bound and never echoes
-what was sent. Every GUI value from a browser goes through it (screwlab.viser_guard calls it before viser
+what was sent. Every GUI value from a browser goes through it (screwlab.viser_adapter.guard_gui calls it before viser
 stores the value or runs a callback), so pages can trust `.value`; values a page assigns itself are its own.
 
 Bounds are the control's own: a slider's [min, max] (and whole numbers for an integer slider), a number

@@ -1,7 +1,7 @@
 """The App: one viser server, one Page per browser tab, one learner per tab (the records').
 
 The server refuses websockets from a foreign Origin, checks every value and upload a tab sends against the
-control's own bounds (screwlab.viser_guard, screwlab.controls), and closes a tab's page when the tab goes
+control's own bounds (screwlab.viser_adapter, screwlab.controls), and closes a tab's page when the tab goes
 away, whenever that happens (also while the page is still being built).
 """
 
@@ -15,8 +15,9 @@ from typing import Any
 
 import viser
 
-from . import viser_adapter, viser_guard
+from . import viser_adapter
 from .learners import Learners
+from .origins import machine_names
 from .page import PAGES, Page, guarded, notify_error
 from .records import Learner, Records
 from .robot_upload import MAX_BYTES as MAX_UPLOAD_BYTES
@@ -62,9 +63,9 @@ class App:
         with viser_adapter.sharing_port() if share_port else contextlib.nullcontext():  # one of several workers
             self.server = viser.ViserServer(host=host, port=port, verbose=verbose)
         try:
-            names = viser_guard.machine_names() | {str(host).lower()}
-            viser_guard.install_origin_check(self.server, names)
-            viser_guard.guard_gui(self.server.gui, self._refuse, MAX_UPLOAD_BYTES, self._touch)
+            names = machine_names() | {str(host).lower()}
+            viser_adapter.install_origin_check(self.server, names)
+            viser_adapter.guard_gui(self.server.gui, self._refuse, MAX_UPLOAD_BYTES, self._touch)
         except Exception:
             self.server.stop()
             raise
@@ -121,7 +122,7 @@ class App:
         client.gui.configure_theme(show_share_button=False, control_width=control_width)
 
     def _on_connect(self, client: viser.ClientHandle) -> None:
-        viser_guard.guard_gui(client.gui, self._refuse, MAX_UPLOAD_BYTES, self._touch)
+        viser_adapter.guard_gui(client.gui, self._refuse, MAX_UPLOAD_BYTES, self._touch)
         self._last_input[client.client_id] = time.monotonic()
         client.camera.on_update(lambda _: self._touch(client.client_id))
         self._theme(client, "medium")

@@ -13,22 +13,33 @@
   made in a browser and calls at once, in the assigning thread, for an assignment made on the server.
 - `reconnect(server, client)`: close a tab's connection so that its browser connects again.
 - `gui_inputs(container)`: every value control below a GUI folder, by the path of labels above it.
+- `install_origin_check(server)`: a websocket handshake from a foreign Origin (screwlab.origins) is answered 403,
+  and a tab's largest message is MAX_MESSAGE.
+- `guard_gui(gui, ...)`: every value and upload a browser sends is checked (screwlab.controls) before viser
+  stores it; these two raise, rather than let the app run unguarded, when viser's hooks are not there.
 - `sharing_port()`: servers started inside it bind with SO_REUSEPORT, so that several worker processes listen
   on one host:port (screwlab.workers).
 """
 
 from __future__ import annotations
 
+import asyncio
 import contextlib
 import functools
+import http
 import inspect
 import io
 import logging
 import os
 import threading
+from collections.abc import Callable
 
 import numpy as np
 import viser
+import websockets
+
+from .controls import Refused, checked
+from .origins import machine_names, origin_allowed
 
 log = logging.getLogger("screwlab")
 
@@ -369,3 +380,149 @@ class Assigner:
             for name, value in changed.items():
                 setattr(handle, name, value)
         self._last.update(tokens)
+
+
+# -- guards: the Origin of a handshake, the values and uploads a browser sends ---------------------------------
+MAX_MESSAGE = 2 * 1024 * 1024  # bytes: the largest websocket message a tab may send (an upload part is 512 KB)
+MAX_UPLOAD_NAME = 1000  # characters of an uploaded file's name as the browser sends it
+Refuse = Callable[[int, str, str], None]  # (client id, title, body)
+
+from viser import _messages as _wire  # noqa: E402  (the guards need viser's messages, fast path or not)
+
+
+async def _websockets_server(server: viser.ViserServer):
+    for task in asyncio.all_tasks():
+        frame = getattr(task.get_coro(), "cr_frame", None)
+        found = frame.f_locals.get("serve_future") if frame is not None else None  # `async with serve(...) as`
+        if isinstance(found, websockets.asyncio.server.Server):
+            return found
+    return None
+
+
+def install_origin_check(server: viser.ViserServer, names: frozenset[str] | None = None) -> None:
+    """Refuse (HTTP 403) websocket handshakes from a foreign Origin (see origin_allowed); limit message sizes."""
+    names = machine_names() if names is None else names
+    port = server.get_port()
+    loop = server._websock_server._background_event_loop
+
+    async def install() -> bool:
+        ws = await _websockets_server(server)
+        if ws is None or getattr(ws.process_request, "screwlab_origin_check", False):
+            return ws is not None
+        original = ws.process_request
+
+        def process_request(connection, request):
+            if request.headers.get("Upgrade", "").lower() == "websocket":
+                origin, host = request.headers.get("Origin"), request.headers.get("Host")
+                if not origin_allowed(origin, host, port, names):
+                    log.warning("refused a websocket from origin %r (host %r)", origin, host)
+                    return connection.respond(http.HTTPStatus.FORBIDDEN, "a page from another site may not connect\n")
+                connection.protocol.max_message_size = MAX_MESSAGE
+            return original(connection, request) if original is not None else None
+
+        process_request.screwlab_origin_check = True
+        ws.process_request = process_request
+        return True
+
+    if not asyncio.run_coroutine_threadsafe(install(), loop).result(10):
+        raise RuntimeError("viser's websocket server was not found: cannot check the Origin of connections")
+
+
+def _replace_handler(gui, message_cls, make) -> None:
+    handlers = gui._websock_interface._incoming_handlers.get(message_cls, [])
+    for i, cb in enumerate(handlers):
+        if getattr(cb, "__self__", None) is gui and not getattr(cb, "screwlab_guard", False):
+            replacement = make(cb)
+            replacement.screwlab_guard = True
+            handlers[i] = replacement
+            return
+    raise RuntimeError(f"no viser handler for {message_cls.__name__} to guard")
+
+
+def _label(handle) -> str:
+    label = str(getattr(handle, "label", "") or type(handle).__name__)
+    return label if len(label) <= 80 else label[:80] + "…"
+
+
+def guard_gui(
+    gui,
+    refuse: Refuse,
+    max_upload_bytes: int,
+    on_input: Callable[[int], None] | None = None,
+) -> None:
+    """Check every GUI value and upload a browser sends to this GuiApi (a tab's client.gui, or server.gui)."""
+    inputs = gui._gui_input_handle_from_uuid
+
+    def updates(original):
+        async def handle(client_id, message: _wire.GuiUpdateMessage) -> None:
+            if on_input is not None:
+                on_input(client_id)
+            handle = inputs.get(message.uuid)
+            if handle is None or handle._impl.removed:
+                return
+            updates = message.updates
+            try:
+                if not isinstance(updates, dict) or set(updates) != {"value"}:
+                    raise Refused("a browser may only send a control's value")
+                value = checked(handle, updates["value"])
+            except Refused as why:
+                refuse(client_id, "Refused a value", f"{_label(handle)}: {why}")
+                if not handle._impl.is_button:  # set the tab's control back to the server's value
+                    gui._websock_interface.queue_message(
+                        _wire.GuiUpdateMessage(message.uuid, {"value": handle._impl.value})
+                    )
+                return
+            await original(client_id, _wire.GuiUpdateMessage(message.uuid, {"value": value}))
+
+        return handle
+
+    transfers = gui._current_file_upload_states
+
+    def start(original):
+        def handle(client_id, message: _wire.FileTransferStartUpload) -> None:
+            if on_input is not None:
+                on_input(client_id)
+            handle = inputs.get(message.source_component_uuid)
+            if handle is None:
+                return
+            name = str(message.filename)[:80]
+            size, parts = message.size_bytes, message.part_count
+            problem = None
+            if not isinstance(handle, viser.GuiUploadButtonHandle) or getattr(handle, "disabled", False):
+                problem = "this control takes no file"
+            elif len(str(message.filename)) > MAX_UPLOAD_NAME:
+                problem = f"the file's name is longer than {MAX_UPLOAD_NAME} characters"
+            elif not isinstance(size, int) or size < 0 or size > max_upload_bytes:
+                problem = f"the file has {size} bytes, more than the {max_upload_bytes / 1e6:g} MB allowed"
+            elif not isinstance(parts, int) or parts < 0 or parts > 1 + size // 1024:
+                problem = "the upload is split into more parts than its size needs"
+            elif any(t["client_id"] == client_id for t in transfers.values()):
+                problem = "another upload from this tab is still arriving"
+            if problem is not None:
+                refuse(client_id, f"Could not load {name}", problem)
+                return
+            original(client_id, message)
+
+        return handle
+
+    def part(original):
+        def handle(client_id, message: _wire.FileTransferPart) -> None:
+            state = transfers.get(message.transfer_uuid)
+            if state is None or state["client_id"] != client_id:
+                return
+            limit = min(int(state["total_bytes"]), max_upload_bytes)
+            if state["transferred_bytes"] + len(message.content) > limit:
+                transfers.pop(message.transfer_uuid, None)
+                refuse(
+                    client_id,
+                    f"Could not load {str(state['filename'])[:80]}",
+                    f"the file sent more than the {limit} bytes it declared; the upload was stopped",
+                )
+                return
+            original(client_id, message)
+
+        return handle
+
+    _replace_handler(gui, _wire.GuiUpdateMessage, updates)
+    _replace_handler(gui, _wire.FileTransferStartUpload, start)
+    _replace_handler(gui, _wire.FileTransferPart, part)

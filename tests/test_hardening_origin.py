@@ -56,7 +56,7 @@ def test_the_apps_own_origin_is_served(app, origin):
 
 
 def test_the_policy_for_a_server_on_every_interface():
-    from screwlab.viser_guard import origin_allowed
+    from screwlab.origins import origin_allowed
 
     names = {"teacher-laptop"}
     # the page the browser loaded from this machine's LAN address or name, on the server's port

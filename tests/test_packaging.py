@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import ast
 import os
+import re
 import subprocess
 import sys
 import sysconfig
@@ -110,3 +111,22 @@ def test_installed_commands_from_outside_the_checkout(tmp_path):
     assert export.returncode == 0, export.stdout + export.stderr
     text = out.read_text()
     assert text.lstrip().lower().startswith("<!doctype html") and text.rstrip().lower().endswith("</html>")
+
+
+VISER_PRIVATE = re.compile(
+    r"\bviser\._(?!_)|\bviser\.infra\b|\._impl\b|_websock_interface|_websock_server|_live_connections|_handle_from_node_name"
+    r"|_gui_input_handle_from_uuid|_incoming_handlers|_thread_executor|_current_file_upload_states|_queue_scene_message"
+    r"|_prop_hints|_background_event_loop|_tab_handles\b"
+)
+
+
+def test_only_the_adapter_touches_viser_internals():
+    app_dir = Path(screwlab.__file__).parent
+    offenders = [
+        f"{path.relative_to(app_dir)}:{i}"
+        for path in app_dir.rglob("*.py")
+        if path.name != "viser_adapter.py"
+        for i, line in enumerate(path.read_text().splitlines(), 1)
+        if VISER_PRIVATE.search(line)
+    ]
+    assert not offenders
