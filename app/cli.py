@@ -8,14 +8,12 @@ below, an extension's are registered with screwlab.extensions.register_subcomman
 from __future__ import annotations
 
 import argparse
-import contextlib
-import io
 import ipaddress
 import signal
 import sys
 import time
 
-from . import workers
+from . import viser_adapter, workers
 from .extensions import SUBCOMMANDS as EXTENSION_SUBCOMMANDS
 from .extensions import load_extensions
 from .server import DEFAULT_HOST, DEFAULT_PORT
@@ -138,7 +136,7 @@ def serve(args: argparse.Namespace, start_page: str = "home", params: dict | Non
     if port is not None:  # this process is a worker of a supervisor
         records = open_records(args)  # (each worker writes the same file; SQLite keeps them apart)
         try:
-            with contextlib.redirect_stdout(io.StringIO()):  # viser's banner: the supervisor prints the URL
+            with viser_adapter.quiet():  # viser's banner: the supervisor prints the URL
                 app = App(
                     host=args.host, port=port, start=start_page, start_params=params, share_port=True, records=records
                 )

@@ -12,8 +12,6 @@ worker whose supervisor is gone (its stdin closes) stops.
 
 from __future__ import annotations
 
-import contextlib
-import io
 import os
 import signal
 import socket
@@ -21,6 +19,8 @@ import subprocess
 import sys
 import threading
 import time
+
+from . import viser_adapter
 
 WORKER_ENV = "SCREWLAB_WORKER_PORT"
 READY = "screwlab-worker ready"
@@ -197,6 +197,6 @@ def serve_as_worker(app, port: int) -> int:
         while not done.wait(1.0):
             pass
     finally:
-        with contextlib.redirect_stdout(io.StringIO()):  # viser's "Server stopped"
+        with viser_adapter.quiet():  # viser's "Server stopped"
             app.stop()
     return 0

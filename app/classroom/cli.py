@@ -13,7 +13,7 @@ import socket
 import sys
 import time
 
-from .. import workers
+from .. import viser_adapter, workers
 from ..cli import add_records_options, open_records
 from ..records import spreadsheet_safe
 
@@ -89,7 +89,7 @@ def run_classroom(args: argparse.Namespace) -> int:
         return 1
     urls = student_urls(args.host, students.port)
     try:
-        with contextlib.redirect_stdout(io.StringIO()):
+        with viser_adapter.quiet():
             teacher = App(host=args.teacher_host, port=args.teacher_port, start="class", records=open_records(args))
         role = TeacherRole(teacher, hub, session, urls, pin)
         teacher.gate = lambda client, key: key == "teacher-pin" or role.allowed(client)
@@ -121,7 +121,7 @@ def run_classroom(args: argparse.Namespace) -> int:
     finally:
         role.close()
         students.stop()
-        with contextlib.redirect_stdout(io.StringIO()):
+        with viser_adapter.quiet():
             teacher.stop()
         hub.close()
     return 0
