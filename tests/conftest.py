@@ -135,3 +135,17 @@ def notes(tab, monkeypatch):
     got = []
     monkeypatch.setattr(tab, "add_notification", lambda **kw: None if kw.get("loading") else got.append(kw))
     return got
+
+
+@pytest.fixture(scope="module")
+def browser():
+    """Debian's headless Chromium driven by Playwright (one per test module); skips without them."""
+    from browser_util import CHROMIUM, CHROMIUM_ARGS
+
+    if not os.path.exists(CHROMIUM):
+        pytest.skip(f"no Chromium at {CHROMIUM} (.ci/run installs Debian's chromium)")
+    sync_api = pytest.importorskip("playwright.sync_api")
+    with sync_api.sync_playwright() as pw:
+        b = pw.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_ARGS, headless=True, timeout=120_000)
+        yield b
+        b.close()

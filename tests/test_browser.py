@@ -8,15 +8,12 @@ the robot. Screenshots go to docs/screenshots/, which the README shows.
 
 from __future__ import annotations
 
-import os
 import re
 import time
 
 import numpy as np
 import pytest
 from browser_util import (
-    CHROMIUM,
-    CHROMIUM_ARGS,
     ROOT,
     blank_reason,
     changed_fraction,
@@ -61,17 +58,6 @@ PANEL_MATH_JS = """
   });
 }
 """
-
-
-@pytest.fixture(scope="module")
-def browser():
-    if not os.path.exists(CHROMIUM):
-        pytest.skip(f"no Chromium at {CHROMIUM} (.ci/run installs Debian's chromium)")
-    sync_api = pytest.importorskip("playwright.sync_api")
-    with sync_api.sync_playwright() as pw:
-        b = pw.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_ARGS, headless=True, timeout=120_000)
-        yield b
-        b.close()
 
 
 def sliders(page) -> dict[str, dict]:

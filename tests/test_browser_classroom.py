@@ -10,26 +10,13 @@ import subprocess
 import time
 
 import pytest
-from browser_util import CHROMIUM, CHROMIUM_ARGS, ROOT, new_page
+from browser_util import ROOT, new_page
 
 from screwlab.testing import app_command, free_port
 
 pytestmark = pytest.mark.browser
 SHOTS = ROOT / "docs" / "screenshots"
 T = 180_000  # ms: a loaded 2-core machine renders slowly
-
-
-@pytest.fixture(scope="module")
-def browser():
-    import os
-
-    if not os.path.exists(CHROMIUM):
-        pytest.skip(f"no Chromium at {CHROMIUM} (.ci/run installs Debian's chromium)")
-    sync_api = pytest.importorskip("playwright.sync_api")
-    with sync_api.sync_playwright() as pw:
-        b = pw.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_ARGS, headless=True, timeout=120_000)
-        yield b
-        b.close()
 
 
 @pytest.fixture

@@ -12,18 +12,14 @@ import signal
 import subprocess
 import sys
 import time
-from pathlib import Path
 
 import pytest
+from proc_util import children, peer_ports
 
 from screwlab.testing import FakeBrowser, wait_for
 
 pytestmark = pytest.mark.skipif(not sys.platform.startswith("linux"), reason="/proc")
 T = 60.0
-
-
-def _children(pid: int) -> list[int]:
-    return [int(x) for task in Path(f"/proc/{pid}/task").iterdir() for x in (task / "children").read_text().split()]
 
 
 @pytest.fixture
@@ -97,25 +93,6 @@ def _joined(teacher: FakeBrowser) -> int | None:
     return None
 
 
-def _peer_ports(pid: int, port: int) -> set[int]:
-    """The remote ports of the established TCP connections to local `port` that process `pid` holds."""
-    inodes = set()
-    for fd in Path(f"/proc/{pid}/fd").iterdir():
-        try:
-            m = re.fullmatch(r"socket:\[(\d+)\]", os.readlink(fd))
-        except OSError:
-            continue
-        if m:
-            inodes.add(m.group(1))
-    peers = set()
-    for table in ("/proc/net/tcp", "/proc/net/tcp6"):
-        for row in Path(table).read_text().splitlines()[1:]:
-            f = row.split()
-            if int(f[1].split(":")[1], 16) == port and f[3] == "01" and f[9] in inodes:
-                peers.add(int(f[2].split(":")[1], 16))
-    return peers
-
-
 def _alive(b: FakeBrowser) -> bool:
     return b._thread.is_alive()
 
@@ -127,16 +104,16 @@ def test_a_killed_student_worker_comes_back_with_its_students(classroom):
     students = [_join(sport, s, name, code) for s, name in zip(storages, ("Ann", "Bo", "Cy", "Di"))]
     try:
         wait_for(lambda: _joined(teacher) == 4, timeout=T)
-        workers = wait_for(lambda: (c := _children(proc.pid)) and len(c) == 2 and c, timeout=T)
+        workers = wait_for(lambda: (c := children(proc.pid)) and len(c) == 2 and c, timeout=T)
         first = students[0]._ws.local_address[1]
-        (victim,) = [w for w in workers if first in _peer_ports(w, sport)]  # the worker serving Ann
+        (victim,) = [w for w in workers if first in peer_ports(w, sport)]  # the worker serving Ann
         os.kill(victim, signal.SIGKILL)
         wait_for(lambda: not _alive(students[0]), timeout=T)
         time.sleep(1.0)
         lost = [i for i, b in enumerate(students) if not _alive(b)]
         assert 0 in lost
         wait_for(lambda: _joined(teacher) == 4 - len(lost), timeout=T)  # the console keeps counting
-        wait_for(lambda: (c := _children(proc.pid)) and len(c) == 2 and victim not in c, timeout=T)
+        wait_for(lambda: (c := children(proc.pid)) and len(c) == 2 and victim not in c, timeout=T)
         for i in lost:  # the browser reconnects (a new tab on a live worker) and joins again by itself
             b = _connect(sport, storages[i], page="following the teacher")
             students[i] = b
@@ -195,14 +172,14 @@ def test_new_tabs_keep_the_workers_even(classroom):
     sends a new one back (its browser connects again), so 12 tabs connected one after another end split 6 and 6."""
     proc, _, sport, tport, _, _ = classroom
     teacher = FakeBrowser(tport)
-    workers = wait_for(lambda: (c := _children(proc.pid)) and len(c) == 2 and c, timeout=T)
+    workers = wait_for(lambda: (c := children(proc.pid)) and len(c) == 2 and c, timeout=T)
     time.sleep(2.0)  # both workers have told the teacher's process how many tabs they serve
     tabs = []
     try:
         for _ in range(12):
             tabs.append(_connect(sport, {}))
             time.sleep(0.3)  # (the other worker's count reaches this one through the teacher's process)
-        counts = [len(_peer_ports(w, sport)) for w in workers]
+        counts = [len(peer_ports(w, sport)) for w in workers]
         assert sum(counts) == 12 and max(counts) - min(counts) <= 1, counts
     finally:
         for b in [teacher, *tabs]:

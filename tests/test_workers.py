@@ -13,6 +13,7 @@ import time
 from pathlib import Path
 
 import pytest
+from proc_util import alive, children, peer_ports
 
 from screwlab import workers
 from screwlab.testing import FakeBrowser, wait_for
@@ -44,37 +45,10 @@ def test_a_second_reservation_does_not_share_the_port():
         first.close()
 
 
-def _children(pid: int) -> list[int]:
-    out = []
-    for task in Path(f"/proc/{pid}/task").iterdir():
-        text = (task / "children").read_text().split()
-        out += [int(x) for x in text]
-    return out
-
-
 def _workers(pid: int, gone=()) -> list[int] | None:
     """The supervisor's two worker pids, once it has two and none of them is in `gone`."""
-    c = _children(pid)
+    c = children(pid)
     return c if len(c) == 2 and not set(c) & set(gone) else None
-
-
-def _established(pid: int, port: int) -> int:
-    """ESTABLISHED TCP connections to local `port` held by process `pid`."""
-    inodes = set()
-    for fd in Path(f"/proc/{pid}/fd").iterdir():
-        try:
-            m = re.fullmatch(r"socket:\[(\d+)\]", os.readlink(fd))
-        except OSError:
-            continue
-        if m:
-            inodes.add(m.group(1))
-    count = 0
-    for table in ("/proc/net/tcp", "/proc/net/tcp6"):
-        for row in Path(table).read_text().splitlines()[1:]:
-            f = row.split()
-            if int(f[1].split(":")[1], 16) == port and f[3] == "01" and f[9] in inodes:
-                count += 1
-    return count
 
 
 @pytest.fixture
@@ -109,7 +83,7 @@ def test_tabs_spread_over_the_workers_and_a_dead_worker_comes_back(supervised):
     tabs = [FakeBrowser(port) for _ in range(16)]
     try:
         wait_for(lambda: all(t.bytes_received > 30_000 for t in tabs), timeout=60)  # each got its robot page
-        counts = lambda: [_established(p, port) for p in pids]  # noqa: E731
+        counts = lambda: [len(peer_ports(p, port)) for p in pids]  # noqa: E731
         served = wait_for(lambda: (n := counts()) and sum(n) == 16 and n, timeout=30)
         assert all(k > 0 for k in served), served  # 2⁻¹⁵ of a chance that a fair split leaves one idle
         os.kill(pids[0], signal.SIGKILL)
@@ -136,12 +110,4 @@ def test_workers_stop_when_the_supervisor_is_killed(supervised):
     pids = wait_for(lambda: _workers(proc.pid), timeout=30)
     proc.kill()
     proc.wait(10)
-    wait_for(lambda: not any(_alive(p) for p in pids), timeout=30)
-
-
-def _alive(pid: int) -> bool:
-    try:
-        state = Path(f"/proc/{pid}/stat").read_text().split()[2]
-    except OSError:
-        return False
-    return state != "Z"
+    wait_for(lambda: not any(alive(p) for p in pids), timeout=30)
