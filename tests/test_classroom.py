@@ -222,3 +222,35 @@ def test_projector_style_enlarges_labels_and_lines_and_back(room):
     role._set_projector(tc, False)
     teacher.open(tc, "playground")
     assert np.allclose(sizes(), before)
+
+
+def test_a_tab_sent_to_another_worker_is_not_counted_while_it_leaves(monkeypatch):
+    """A worker two tabs above another sends a new tab back; until that tab's connection has closed, the
+    rosters this worker sends count it out (else the other workers see a count that then falls, and take a
+    tab too many)."""
+    load_extensions()
+    sent_back = []
+    monkeypatch.setattr(viser_adapter, "reconnect", lambda server, client: sent_back.append(client.client_id))
+    students = App(port=0)
+    srole = StudentRole(students, link_env={})
+    srole.load = {"other": 0}
+    browsers = []
+    try:
+        browsers.append(open_tab(students.server))
+        wait_for(lambda: srole.sent and srole.sent[-1]["tabs"] == 1, timeout=T)
+        browsers.append(open_tab(students.server))
+        wait_for(lambda: len(students.server.get_clients()) == 2 and sent_back, timeout=T)
+        assert sent_back == [browsers[1][1].client_id]
+        srole.send_roster()
+        assert srole.tab_count() == 1 and srole.sent[-1]["tabs"] == 1
+        browsers.pop()[0].close()
+        wait_for(lambda: len(students.server.get_clients()) == 1, timeout=T)
+        srole.load = {"other": 1}
+        browsers.append(open_tab(students.server))  # 2 tabs beside 1: kept
+        wait_for(lambda: srole.sent[-1]["tabs"] == 2, timeout=T)
+        assert len(sent_back) == 1
+    finally:
+        for b, _ in browsers:
+            b.close()
+        srole.close()
+        students.stop()

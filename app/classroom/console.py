@@ -83,6 +83,7 @@ class TeacherRole:
         app.server.on_client_disconnect(self._disconnected)
         self._worker_of: dict[int, str] = {}  # hub connection -> the worker name its roster gave
         self._tabs: dict[str, int] = {}  # worker -> its connected tabs (for the workers' balance)
+        self._load_lock = threading.Lock()  # one update of `_tabs` and its broadcast at a time, in order
         hub.on_message(self._from_worker)
         hub.on_disconnect(self._worker_gone)
         hub.broadcast({"t": "session", "id": session.id, "code": session.code})
@@ -160,8 +161,7 @@ class TeacherRole:
             worker = str(message.get("worker", wid))
             self._worker_of[wid] = worker
             self.session.set_roster(worker, list(message.get("students", [])))
-            self._tabs[worker] = int(message.get("tabs", 0))
-            self.hub.broadcast({"t": "load", "workers": dict(self._tabs)})
+            self._set_load(worker, int(message.get("tabs", 0)))
         elif kind == "answer":
             qid = message.get("qid")
             learner = str(message.get("learner") or f"{message.get('worker')}:{message.get('tab')}")
@@ -196,9 +196,16 @@ class TeacherRole:
         worker = self._worker_of.pop(wid, None)
         if worker is not None:
             self.session.drop_worker(worker)
-            self._tabs.pop(worker, None)
-            self.hub.broadcast({"t": "load", "workers": dict(self._tabs)})
+            self._set_load(worker, None)
         self._refresh()
+
+    def _set_load(self, worker: str, tabs: int | None) -> None:
+        with self._load_lock:
+            if tabs is None:
+                self._tabs.pop(worker, None)
+            else:
+                self._tabs[worker] = tabs
+            self.hub.broadcast({"t": "load", "workers": dict(self._tabs)})
 
     def _refresh(self) -> None:
         self._dirty.set()

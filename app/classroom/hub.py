@@ -45,6 +45,7 @@ class Hub:
         self._listener = Listener(("127.0.0.1", 0), authkey=self.secret)
         self.address = self._listener.address
         self._lock = threading.Lock()
+        self._send_lock = threading.Lock()  # a Connection is not safe to write from two threads at once
         self._conns: dict[int, Connection] = {}
         self._latest: dict[str, bytes] = {}
         self._handlers: list[Callable[[int, dict], None]] = []
@@ -75,16 +76,17 @@ class Hub:
             except Exception:  # AuthenticationError and the like
                 log.warning("hub: refused a connection that failed the handshake")
                 continue
-            with self._lock:
-                wid = self._next_id
-                self._next_id += 1
-                self._conns[wid] = conn
-                latest = list(self._latest.values())
-            try:
-                for data in latest:
-                    conn.send_bytes(data)
-            except OSError:
-                pass
+            with self._send_lock:
+                with self._lock:
+                    wid = self._next_id
+                    self._next_id += 1
+                    self._conns[wid] = conn
+                    latest = list(self._latest.values())
+                try:
+                    for data in latest:
+                        conn.send_bytes(data)
+                except OSError:
+                    pass
             threading.Thread(target=self._read, args=(wid, conn), daemon=True, name=f"hub-read-{wid}").start()
 
     def _read(self, wid: int, conn: Connection) -> None:
@@ -116,15 +118,16 @@ class Hub:
     def broadcast(self, message: dict, keep: bool = True) -> None:
         """Send to every worker; with keep, a worker that connects later gets it too (the latest per 't')."""
         data = _encode(message)
-        with self._lock:
-            if keep:
-                self._latest[message["t"]] = data
-            conns = list(self._conns.items())
-        for wid, conn in conns:
-            try:
-                conn.send_bytes(data)
-            except OSError:
-                log.debug("hub: worker %s went away mid-send", wid)
+        with self._send_lock:
+            with self._lock:
+                if keep:
+                    self._latest[message["t"]] = data
+                conns = list(self._conns.items())
+            for wid, conn in conns:
+                try:
+                    conn.send_bytes(data)
+                except OSError:
+                    log.debug("hub: worker %s went away mid-send", wid)
 
     def workers(self) -> int:
         with self._lock:
@@ -157,6 +160,7 @@ class HubLink:
         self._on_connect = on_connect
         self._conn: Connection | None = None
         self._lock = threading.Lock()
+        self._send_lock = threading.Lock()
         self._closed = threading.Event()
         self._connected = threading.Event()
         self._pending: list[bytes] = []
@@ -178,13 +182,14 @@ class HubLink:
             except OSError:
                 self._closed.wait(0.5)
                 continue
-            with self._lock:
-                self._conn = conn
-                pending, self._pending = self._pending, []
-            self._connected.set()
             try:
-                for data in pending:
-                    conn.send_bytes(data)
+                with self._send_lock:
+                    with self._lock:
+                        self._conn = conn
+                        pending, self._pending = self._pending, []
+                    self._connected.set()
+                    for data in pending:
+                        conn.send_bytes(data)
                 if self._on_connect is not None:
                     self._on_connect(self)  # e.g. say again who is here: the hub may be new
                 while not self._closed.is_set():
@@ -209,16 +214,17 @@ class HubLink:
     def send(self, message: dict) -> None:
         """Send now, or as soon as the link is up again (the latest few are kept meanwhile)."""
         data = _encode(message)
-        with self._lock:
-            conn = self._conn
-            if conn is None:
-                self._pending = [*self._pending[-255:], data]
-                return
-        try:
-            conn.send_bytes(data)
-        except OSError:
+        with self._send_lock:
             with self._lock:
-                self._pending.append(data)
+                conn = self._conn
+                if conn is None:
+                    self._pending = [*self._pending[-255:], data]
+                    return
+            try:
+                conn.send_bytes(data)
+            except OSError:
+                with self._lock:
+                    self._pending.append(data)
 
     def close(self) -> None:
         self._closed.set()

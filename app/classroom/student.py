@@ -67,6 +67,8 @@ class StudentRole:
         self.tabs: dict[int, Tab] = {}
         self.sent: list[dict] = []
         self._lock = threading.RLock()
+        self._roster_lock = threading.Lock()  # a roster is counted and sent in one step, so the last sent is the latest
+        self._leaving: set[int] = set()  # tabs sent to reconnect whose connection has not closed yet
         self._wake = threading.Condition()
         self._seq = 0
         self._closed = False
@@ -94,14 +96,19 @@ class StudentRole:
         self.send_roster()
 
     def send_roster(self) -> None:
+        with self._roster_lock:
+            with self._lock:
+                students = [
+                    {"tab": cid, "name": t.name, "learner": t.learner, "following": t.following}
+                    for cid, t in self.tabs.items()
+                    if t.joined
+                ]
+            self.send({"t": "roster", "worker": self.worker, "students": students, "tabs": self.tab_count()})
+
+    def tab_count(self) -> int:
+        """The tabs this worker serves: its connections but those already sent to reconnect."""
         with self._lock:
-            students = [
-                {"tab": cid, "name": t.name, "learner": t.learner, "following": t.following}
-                for cid, t in self.tabs.items()
-                if t.joined
-            ]
-        tabs = len(self.app.server.get_clients())
-        self.send({"t": "roster", "worker": self.worker, "students": students, "tabs": tabs})
+            return len(self.app.server.get_clients().keys() - self._leaving)
 
     def _arrived(self, client) -> None:
         """A new tab: keep the workers even. The kernel spreads connections over the workers at random (25
@@ -109,9 +116,11 @@ class StudentRole:
         busiest worker sets how long the last student waits. A tab arriving at a worker with at least two
         more tabs than another is sent back before it joins: its browser reconnects by itself (viser's client
         does) and lands on a worker again."""
-        tabs = len(self.app.server.get_clients())
+        tabs = self.tab_count()
         others = [n for w, n in self.load.items() if w != self.worker]
         if others and tabs >= min(others) + 2 and not self.is_joined(client):
+            with self._lock:
+                self._leaving.add(client.client_id)
             log.info(
                 "worker %s has %d tabs, another %d: tab %s is sent to reconnect",
                 self.worker,
@@ -161,6 +170,7 @@ class StudentRole:
     def _gone(self, client) -> None:
         with self._lock:
             self.tabs.pop(client.client_id, None)
+            self._leaving.discard(client.client_id)
         self.send_roster()  # (the other workers' balance counts this worker's tabs)
 
     def join(self, client, name: str, code: str, pin: str = "", remembered: bool = False) -> None:
