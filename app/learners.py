@@ -5,19 +5,18 @@ answer: identify runs on viser's thread pool, with a timeout); a browser without
 browser that keeps nothing (storage blocked, no answer in time) is the data directory's default learner.
 "Who is learning?" on the home screen calls sign_in and leave.
 
-Names and answers are the learners' own text: `printable` and `markdown_text` show them as text.
+Names and answers are the learners' own text: `printable` shows them in a terminal, `markdown_text` in the panel.
 """
 
 from __future__ import annotations
 
-import html
 import logging
 import re
 import secrets
 import threading
 import unicodedata
 
-from .markup import break_autolinks
+from .markup import plain
 from .records import Learner, Records
 
 log = logging.getLogger("screwlab")
@@ -26,7 +25,6 @@ STORAGE_KEY = "screwlab-learner"
 KEY_RE = re.compile(r"[A-Za-z0-9_-]{22,64}")
 TIMEOUT_S = 3.0
 _BIDI = set("\u200e\u200f\u202a\u202b\u202c\u202d\u202e\u2066\u2067\u2068\u2069")
-_MARKDOWN = re.compile(r"([\\`*_{}\[\]()#+\-.!|~:])")
 
 
 def printable(text: str) -> str:
@@ -40,9 +38,9 @@ def printable(text: str) -> str:
 
 
 def markdown_text(text: str) -> str:
-    """Learner text for a GUI markdown element, shown as the characters typed: control characters as
-    escapes, Markdown punctuation backslash-escaped, HTML escaped, bare URLs kept from becoming links."""
-    return break_autolinks(html.escape(_MARKDOWN.sub(r"\\\1", printable(text)), quote=True))
+    """Learner text for a GUI markdown element, shown as the characters typed: `printable`, then
+    `markup.plain` (which makes it Markdown that creates no element)."""
+    return plain(printable(text))
 
 
 def new_key() -> str:

@@ -21,9 +21,9 @@ _REFERENCES = {"&": "&amp;", "<": "&lt;", ">": "&gt;"} | {c: f"&#{ord(c)};" for 
 _AUTOLINK = re.compile(r"(?<=[a-z0-9+.-])(\\?:)(?=//)|(?<=www)(\\?\.)|(@)", re.IGNORECASE)
 
 
-def break_autolinks(markdown: str) -> str:
+def _break_autolinks(markdown: str) -> str:
     """Markdown in which GFM finds no bare URL or e-mail address: the character a link would hinge on is put
-    in an empty <span> (for text escaped otherwise; plain() does this itself)."""
+    in an empty <span>."""
     return _AUTOLINK.sub(lambda m: f"<span>{m.group()}</span>", markdown)
 
 
@@ -37,7 +37,7 @@ def plain(text) -> str:
             out.append(" ")  # line and paragraph breaks, tabs, zero-width and other invisible characters
         else:
             out.append(c)
-    return break_autolinks("".join(out))
+    return _break_autolinks("".join(out))
 
 
 def code(text) -> str:

@@ -358,3 +358,18 @@ def test_the_loop_closes_with_the_links_at_their_lengths():
         assert C[1] > 0  # the same (upper) assembly all the way round
         rates = l21.loop_rates(theta)
         np.testing.assert_allclose(l21.sc.jacobian_space(l21.LOOP, theta) @ rates, 0.0, atol=1e-9)
+
+
+@pytest.mark.parametrize("key", ["planar 3R", "UR5"])
+def test_the_arm_drawn_is_the_chain_computed(server, key):
+    """The picture's joints are the computed chain's, enlarged by the drawing scale (the UR5 of the numbers,
+    with Modern Robotics' inertias, is not the rounded UR5 of Example 4.5 in assets/)."""
+    lesson = l18.NewtonEuler(server.scene, server.gui, root=f"/test/l18-drawn-{key.replace(' ', '_')}")
+    try:
+        m = lesson.models[key]
+        theta = np.random.default_rng(3).uniform(-2, 2, m["chain"].dof)
+        drawn = m["view"].update(theta).frames[:, :3, 3]
+        computed = m["chain"].joint_frames_at(theta)[..., :3, 3]
+        np.testing.assert_allclose(drawn, m["scale"] * computed, atol=1e-12)
+    finally:
+        lesson.close()

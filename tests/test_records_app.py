@@ -197,6 +197,28 @@ def test_who_is_learning_names_a_learner_and_a_pin_keeps_others_out(file_app):
     assert app.learner(cb2).name is None and ("pitch", "pitch") in app.records.solved(ada)
 
 
+def rendered(markdown: str) -> tuple[set[str], str]:
+    """(the elements, the text) of `markdown` rendered as the panel does: CommonMark with raw HTML allowed."""
+    from html.parser import HTMLParser
+
+    from markdown_it import MarkdownIt
+
+    class Collect(HTMLParser):
+        def __init__(self):
+            super().__init__(convert_charrefs=True)
+            self.tags, self.text = set(), []
+
+        def handle_starttag(self, tag, attrs):
+            self.tags.add(tag)
+
+        def handle_data(self, data):
+            self.text.append(data)
+
+    c = Collect()
+    c.feed(MarkdownIt("commonmark", {"html": True}).enable("table").render(markdown))
+    return c.tags, "".join(c.text)
+
+
 HOSTILE_NAME = "<img src=x onerror=alert(1)>**b**\x1b[2J"
 
 
@@ -207,8 +229,9 @@ def test_hostile_names_and_answers_are_shown_as_text(file_app):
     home = wait_for(lambda: app.page(c) if app.page(c) is not old else None)
     assert app.learner(c).name == HOSTILE_NAME
     shown = home.who_text.content
-    assert "<img" not in shown and "&lt;img" in shown and "\x1b" not in shown and "\\x1b" in shown
-    assert "\\*\\*b\\*\\*" in shown and markdown_text(HOSTILE_NAME) in shown
+    tags, text = rendered(shown)
+    assert printable(HOSTILE_NAME) in text and "\x1b" not in text  # the characters typed, the escape visible
+    assert tags <= {"p", "strong", "span"} and markdown_text(HOSTILE_NAME) in shown  # (strong: the page's own)
     page = open_page(app, c, "lesson", id="pitch")
     assert "<img" not in page.progress_md.content and markdown_text(HOSTILE_NAME) in page.progress_md.content
     answer = "'); DROP TABLE answers;-- <script>alert(1)</script>\x00"

@@ -171,10 +171,12 @@ class BackwardTerm(Exercise):
 
 
 def _robot(key: str):
-    """(chain for the numbers, robot for the picture, drawing scale, gravity) of a choice."""
+    """(chain for the numbers, the same chain as drawn, drawing scale, gravity) of a choice."""
     if key == "planar 3R":
-        return sc.planar_3r_chain(), sc.load_robot("planar_3r"), 1.0, PLANAR_GRAVITY
-    return sc.ur5_chain(), sc.load_robot("ur5").scaled(UR5_SCALE), UR5_SCALE, (0.0, 0.0, -G)
+        chain = sc.planar_3r_chain()
+        return chain, chain, 1.0, PLANAR_GRAVITY
+    chain = sc.ur5_chain()
+    return chain, chain.scaled(UR5_SCALE), UR5_SCALE, (0.0, 0.0, -G)
 
 
 def _drawn(axis: sc.ScrewAxis, scale: float) -> sc.ScrewAxis:

@@ -51,7 +51,9 @@ def ur5_chain() -> Robot:
         [0, 0, -1, -0.10915, 0.81725, 0],
         [0, 1, 0, 0.005491, 0, 0.81725],
     ]
-    return Robot.from_mr(Slist, Mlist, Glist, name="UR5 (Modern Robotics' inertias)")
+    names = ["shoulder_pan", "shoulder_lift", "elbow", "wrist_1", "wrist_2", "wrist_3"]
+    limits = np.tile([-2 * np.pi, 2 * np.pi], (6, 1))  # ±2π, the UR5 datasheet's
+    return Robot.from_mr(Slist, Mlist, Glist, name="UR5 (Modern Robotics' inertias)", joint_names=names, limits=limits)
 
 
 def planar_3r_chain(length: float = 1.0, mass: float = 1.0) -> Robot:
