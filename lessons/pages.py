@@ -29,6 +29,7 @@ class LessonMenuPage(Page):
 
     key = "lessons"
     title = "Lessons"
+    control_width = "large"  # the lessons' titles whole, not cut at the button's end
     menu = True
     order = 50
     description = "A self-study course in screw theory, with live scenes and checked exercises."

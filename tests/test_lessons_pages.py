@@ -209,7 +209,7 @@ def test_a_lesson_opens_with_its_needs_and_a_way_to_the_conventions(app):
     assert app.page(tab).lesson_cls.id == "jacobian" and not tab.notes
 
 
-def test_lessons_read_in_a_wide_panel(app, monkeypatch):
+def test_lessons_and_their_contents_read_in_a_wide_panel(app, monkeypatch):
     widths = []
     monkeypatch.setattr(type(app), "_theme", staticmethod(lambda client, width: widths.append(width)))
     tab = Tab(app.server, 18)
@@ -217,7 +217,8 @@ def test_lessons_read_in_a_wide_panel(app, monkeypatch):
     app.open(tab, "lesson", id="twists")
     app.open(tab, "lesson", id="pitch")  # no change between lessons
     app.open(tab, "conventions", back="pitch")
-    app.open(tab, "lessons")
+    app.open(tab, "lessons")  # the contents too: a lesson's whole title fits its button
+    app.open(tab, "home")
     assert widths == ["large", "medium"]
 
 
