@@ -15,14 +15,14 @@ def place_apart(candidates, order, gap: float, taken=()) -> list[int]:
     label (none of its places was free)."""
     cand = np.asarray(candidates, dtype=float)
     chosen = [-1] * len(cand)
-    placed: list[np.ndarray] = [np.asarray(p, dtype=float) for p in taken]
+    placed = np.asarray(taken, dtype=float).reshape(-1, 3)
     for rank, i in enumerate(order):
-        for j, p in enumerate(cand[i]):
-            if all(float(np.linalg.norm(p - q)) >= gap for q in placed):
-                chosen[i] = j
-                break
-        if chosen[i] < 0 and rank == 0:
+        far = np.linalg.norm(cand[i][:, None, :] - placed[None, :, :], axis=-1) >= gap  # (m, placed)
+        free = np.flatnonzero(far.all(axis=1))
+        if free.size:
+            chosen[i] = int(free[0])
+        elif rank == 0:
             chosen[i] = 0
         if chosen[i] >= 0:
-            placed.append(cand[i, chosen[i]])
+            placed = np.vstack([placed, cand[i, chosen[i]]])
     return chosen
